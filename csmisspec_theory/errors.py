@@ -1,0 +1,65 @@
+"""The package's exception hierarchy.
+
+Every error raised for bad input derives from :class:`CsMisspecError` and also from the
+builtin exception a Python user would expect (``ValueError``, ``TypeError``, ``KeyError``), so
+``except ValueError`` keeps working while ``except cs.CsMisspecError`` catches everything the
+package raises on purpose.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "CsMisspecError",
+    "ImpossibleObservationError",
+    "ImpossibleRequestError",
+    "InvalidArgumentError",
+    "InvalidTypeError",
+    "MissingRewardError",
+    "UndefinedMeasureError",
+]
+
+
+class CsMisspecError(Exception):
+    """Root of every error the package raises on purpose."""
+
+
+class InvalidArgumentError(CsMisspecError, ValueError):
+    """An argument has the right type but a value outside what is accepted.
+
+    Raised, for example, for an empty or duplicated choice set, a NaN reward, a negative
+    tolerance or rationality, mismatched array shapes, or lava outside ``[0, 1]``.
+    """
+
+
+class InvalidTypeError(CsMisspecError, TypeError):
+    """An argument has a type the function cannot use (an unhashable choice, a reward that is
+    neither a mapping nor a callable, a non-numeric array)."""
+
+
+class MissingRewardError(CsMisspecError, KeyError):
+    """A reward mapping has no value for a choice that appears in a choice set."""
+
+    def __str__(self) -> str:
+        # KeyError quotes its argument; keep the message readable.
+        return str(self.args[0]) if self.args else ""
+
+
+class ImpossibleObservationError(CsMisspecError, ValueError):
+    """The observed choice has probability zero under every parameter with prior mass.
+
+    Raised by ``β = +inf`` inference when the chosen element maximises the reward of no
+    parameter that the prior supports.
+    """
+
+
+class UndefinedMeasureError(CsMisspecError, ValueError):
+    """A measure is undefined for the given tuple.
+
+    Raised when evaluating a DETECTABLE tuple: the human's choice is not in the robot's set, so
+    the robot's belief ``B_R`` does not exist.
+    """
+
+
+class ImpossibleRequestError(CsMisspecError, ValueError):
+    """A request cannot be met, for example more distinct tuples of a class than a master set
+    can supply."""
