@@ -32,8 +32,11 @@ class InvalidArgumentError(CsMisspecError, ValueError):
 
 
 class InvalidTypeError(CsMisspecError, TypeError):
-    """An argument has a type the function cannot use (an unhashable choice, a reward that is
-    neither a mapping nor a callable, a non-numeric array)."""
+    """An argument has a type the function cannot use.
+
+    Raised, for example, for an unhashable choice, a reward that is neither a mapping nor a
+    callable, or a non-numeric array.
+    """
 
 
 class MissingRewardError(CsMisspecError, KeyError):
@@ -61,5 +64,8 @@ class UndefinedMeasureError(CsMisspecError, ValueError):
 
 
 class ImpossibleRequestError(CsMisspecError, ValueError):
-    """A request cannot be met, for example more distinct tuples of a class than a master set
-    can supply."""
+    """A request cannot be met.
+
+    Raised, for example, when more distinct tuples of a class are asked for than a master set
+    can supply; the message says why.
+    """

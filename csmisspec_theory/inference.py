@@ -1,0 +1,528 @@
+r"""Boltzmann-rational (RRiC) Bayesian reward inference over a finite prior grid.
+
+Implements the paper's Eq. 1–2 with the conventions of SPEC §2.3–2.4. For a choice set ``C`` with
+feature rows :math:`\phi(c)`, parameters :math:`\theta_k` with prior weights :math:`p_k` and
+rationality :math:`\beta`:
+
+.. math::
+
+    P(c \mid \theta, C) = \frac{\exp(\beta\,\theta\cdot\phi(c))}
+                               {\sum_{c' \in C} \exp(\beta\,\theta\cdot\phi(c'))},
+    \qquad
+    B(\theta_k \mid c, C) \propto P(c \mid \theta_k, C)\, p_k .
+
+Everything is computed in log space. The kernels sum in a fixed, sequential order over the
+elements of a set and over the prior grid, so a posterior is the same to the last bit whether it
+is computed alone (:func:`posterior`) or as one row of a batch (:func:`posterior_batch`), and
+however the batch is composed or chunked.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.errors import (
+    ImpossibleObservationError,
+    InvalidArgumentError,
+    InvalidTypeError,
+)
+
+__all__ = [
+    "ARGMAX_TOL",
+    "Belief",
+    "BeliefBatch",
+    "Prior",
+    "circle_prior",
+    "default_theta_star",
+    "default_theta_star_index",
+    "linear_rewards",
+    "posterior",
+    "posterior_batch",
+]
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+IntArray = npt.NDArray[np.intp]
+
+ARGMAX_TOL = 1e-9
+"""Values within this of the maximum count as maximisers (``β = +inf`` and the planner)."""
+
+# Bytes of the largest (chunk, K, n) temporary that posterior_batch allocates.
+_CHUNK_BYTES = 32 * 2**20
+
+
+def _float_array(value: Any, name: str, ndim: int) -> FloatArray:
+    """Convert to a float64 array of the given rank, rejecting non-numeric and non-finite."""
+    try:
+        arr = np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidTypeError(f"{name} must be an array of real numbers, got {value!r}") from None
+    if arr.ndim != ndim:
+        raise InvalidArgumentError(f"{name} must be {ndim}-dimensional, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise InvalidArgumentError(f"{name} must be finite; it holds NaN or infinite values")
+    return arr
+
+
+def _readonly(arr: FloatArray) -> FloatArray:
+    out: FloatArray = np.array(arr, dtype=np.float64, copy=True)
+    out.setflags(write=False)
+    return out
+
+
+def _check_beta(beta: float) -> float:
+    try:
+        b = float(beta)
+    except (TypeError, ValueError):
+        raise InvalidTypeError(f"beta must be a real number, got {beta!r}") from None
+    if math.isnan(b) or b < 0:
+        raise InvalidArgumentError(f"beta must be a non-negative number or +inf, got {beta!r}")
+    return b
+
+
+def _row_sum(a: FloatArray) -> FloatArray:
+    """Sum over the last axis in a fixed sequential order (bitwise reproducible per row)."""
+    total = np.zeros(a.shape[:-1], dtype=np.float64)
+    for j in range(a.shape[-1]):
+        total = total + a[..., j]
+    return total
+
+
+class Prior:
+    """A finite prior over reward parameters.
+
+    Args:
+        thetas: Parameter grid, shape ``(K, d)``; row ``k`` is ``θ_k``.
+        weights: Non-negative prior weights, shape ``(K,)``; uniform when ``None``. They are
+            normalised to sum to one; zero weights are allowed.
+
+    Attributes:
+        thetas: The grid, a read-only ``(K, d)`` float array.
+        weights: The normalised weights, a read-only ``(K,)`` float array.
+
+    Raises:
+        InvalidArgumentError: For a grid that is not ``(K, d)`` with ``K, d ≥ 1``, non-finite
+            values, weights of the wrong shape, negative weights or weights summing to zero.
+
+    Example:
+        >>> p = Prior([[1.0, 0.0], [0.0, 1.0]], weights=[1, 3])
+        >>> p.weights.tolist()
+        [0.25, 0.75]
+    """
+
+    __slots__ = ("_thetas", "_weights")
+
+    def __init__(self, thetas: npt.ArrayLike, weights: npt.ArrayLike | None = None) -> None:
+        grid = _float_array(thetas, "thetas", 2)
+        if grid.shape[0] < 1 or grid.shape[1] < 1:
+            raise InvalidArgumentError(
+                f"thetas must have shape (K, d) with K, d >= 1, got {grid.shape}"
+            )
+        k = grid.shape[0]
+        if weights is None:
+            w = np.full(k, 1.0 / k)
+        else:
+            raw = _float_array(weights, "weights", 1)
+            if raw.shape != (k,):
+                raise InvalidArgumentError(
+                    f"weights must have shape ({k},) to match thetas, got {raw.shape}"
+                )
+            if np.any(raw < 0):
+                raise InvalidArgumentError("weights must be non-negative")
+            total = math.fsum(raw.tolist())
+            if total <= 0:
+                raise InvalidArgumentError("weights must have a positive sum")
+            w = raw / total
+        self._thetas: FloatArray = _readonly(grid)
+        self._weights: FloatArray = _readonly(w)
+
+    @property
+    def thetas(self) -> FloatArray:
+        """The parameter grid, shape ``(K, d)`` (read-only)."""
+        return self._thetas
+
+    @property
+    def weights(self) -> FloatArray:
+        """The normalised prior weights, shape ``(K,)`` (read-only)."""
+        return self._weights
+
+    @property
+    def k(self) -> int:
+        """The number of grid points ``K``."""
+        return int(self.thetas.shape[0])
+
+    @property
+    def dim(self) -> int:
+        """The parameter dimension ``d``."""
+        return int(self.thetas.shape[1])
+
+    def __len__(self) -> int:
+        return self.k
+
+    def __repr__(self) -> str:
+        return f"Prior(K={self.k}, d={self.dim})"
+
+
+def circle_prior(k: int = 72, w_goal: float = 2.0) -> Prior:
+    r"""The paper's prior: ``K`` points on the unit circle of ``(w_lava, w_alive)``.
+
+    Point ``k`` has angle ``φ_k = 2πk/K`` and parameters
+    ``θ_k = (cos φ_k, w_goal, sin φ_k)`` in the order ``(w_lava, w_goal, w_alive)``; weights are
+    uniform (paper, Section 4.1; SPEC §2.4).
+
+    Args:
+        k: The number of grid points, ``≥ 1``.
+        w_goal: The fixed goal weight.
+
+    Returns:
+        The :class:`Prior`, ``.thetas`` of shape ``(k, 3)``.
+
+    Raises:
+        InvalidArgumentError: If ``k < 1`` or ``w_goal`` is not finite.
+
+    Notes:
+        The paper writes "the circle where ``w_lava + w_alive = 1``"; a circle needs
+        ``w_lava² + w_alive² = 1``, which is what we use.
+
+    Example:
+        >>> circle_prior(4).thetas.round(12).tolist()
+        [[1.0, 2.0, 0.0], [0.0, 2.0, 1.0], [-1.0, 2.0, 0.0], [-0.0, 2.0, -1.0]]
+    """
+    kk = _check_k(k)
+    if not math.isfinite(float(w_goal)):
+        raise InvalidArgumentError(f"w_goal must be finite, got {w_goal!r}")
+    phi = 2.0 * np.pi * np.arange(kk) / kk
+    thetas = np.stack([np.cos(phi), np.full(kk, float(w_goal)), np.sin(phi)], axis=1)
+    return Prior(thetas)
+
+
+def _check_k(k: int) -> int:
+    if isinstance(k, bool) or not isinstance(k, int | np.integer):
+        raise InvalidTypeError(f"k must be an integer, got {k!r}")
+    if k < 1:
+        raise InvalidArgumentError(f"k must be at least 1, got {k}")
+    return int(k)
+
+
+def default_theta_star_index(k: int = 72) -> int:
+    """Index of the default true parameters in :func:`circle_prior`: the point nearest 225°.
+
+    ``⌊5K/8 + ½⌋ mod K`` (halves rounded up); 45 for ``K = 72``.
+
+    Example:
+        >>> default_theta_star_index(72)
+        45
+    """
+    kk = _check_k(k)
+    return (5 * kk + 4) // 8 % kk
+
+
+def default_theta_star(k: int = 72, w_goal: float = 2.0) -> FloatArray:
+    """The default true parameters ``θ*``: lava and living both costly (SPEC §2.4).
+
+    The grid point of :func:`circle_prior` nearest 225°, ``(−√½, 2, −√½)`` for ``K = 72``.
+
+    Example:
+        >>> default_theta_star().round(6).tolist()
+        [-0.707107, 2.0, -0.707107]
+    """
+    return np.array(circle_prior(k, w_goal).thetas[default_theta_star_index(k)])
+
+
+def linear_rewards(thetas: npt.ArrayLike, features: npt.ArrayLike) -> FloatArray:
+    """Linear rewards ``θ_k · φ_j`` for every parameter row and feature row.
+
+    The dot product is summed in a fixed order over the feature dimension, so the value for a
+    given ``(θ, φ)`` never depends on the shapes of the surrounding arrays.
+
+    Args:
+        thetas: Parameters, shape ``(K, d)``.
+        features: Feature rows, shape ``(n, d)``.
+
+    Returns:
+        Rewards, shape ``(K, n)``.
+
+    Example:
+        >>> linear_rewards([[1.0, 2.0]], [[1.0, 1.0], [0.0, 3.0]]).tolist()
+        [[3.0, 6.0]]
+    """
+    t = np.asarray(thetas, dtype=np.float64)
+    f = np.asarray(features, dtype=np.float64)
+    if t.ndim != 2 or f.ndim != 2 or t.shape[1] != f.shape[1]:
+        raise InvalidArgumentError(
+            f"thetas (K, d) and features (n, d) must share d; got {t.shape} and {f.shape}"
+        )
+    out = np.zeros((t.shape[0], f.shape[0]), dtype=np.float64)
+    for j in range(t.shape[1]):
+        out = out + t[:, j, None] * f[None, :, j]
+    return out
+
+
+def _entropies(probs: FloatArray) -> FloatArray:
+    with np.errstate(divide="ignore", invalid="ignore"):
+        terms = np.where(probs > 0, probs * np.log(np.where(probs > 0, probs, 1.0)), 0.0)
+    return -_row_sum(terms)
+
+
+def _means(probs: FloatArray, thetas: FloatArray) -> FloatArray:
+    out = np.zeros((probs.shape[0], thetas.shape[1]), dtype=np.float64)
+    for k in range(thetas.shape[0]):
+        out = out + probs[:, k, None] * thetas[None, k, :]
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class Belief:
+    """A belief (posterior) over a finite parameter grid.
+
+    Attributes:
+        probs: Probabilities, shape ``(K,)``, summing to one.
+        thetas: The parameter grid it is over, shape ``(K, d)``.
+    """
+
+    probs: FloatArray
+    thetas: FloatArray
+
+    def entropy(self) -> float:
+        """Shannon entropy ``−Σ_k B_k ln B_k`` in nats, with ``0 ln 0 = 0``."""
+        return float(_entropies(self.probs[None, :])[0])
+
+    def mean(self) -> FloatArray:
+        """Mean parameters ``θ̄ = Σ_k B_k θ_k``, shape ``(d,)``.
+
+        Rewards are linear in θ, so the expected reward under the belief is the reward of
+        ``θ̄``: the robot plans with it (paper, Section 4.1).
+        """
+        mean: FloatArray = _means(self.probs[None, :], self.thetas)[0]
+        return mean
+
+    def __repr__(self) -> str:
+        return f"Belief(K={self.probs.shape[0]}, entropy={self.entropy():.4g} nats)"
+
+
+@dataclass(frozen=True, eq=False)
+class BeliefBatch:
+    """Many beliefs over one parameter grid, computed by :func:`posterior_batch`.
+
+    Attributes:
+        probs: Probabilities, shape ``(P, K)``; each row sums to one.
+        thetas: The parameter grid, shape ``(K, d)``.
+    """
+
+    probs: FloatArray
+    thetas: FloatArray
+
+    def __len__(self) -> int:
+        return int(self.probs.shape[0])
+
+    def __getitem__(self, i: int) -> Belief:
+        return Belief(self.probs[i], self.thetas)
+
+    def __iter__(self) -> Iterator[Belief]:
+        return (self[i] for i in range(len(self)))
+
+    def entropies(self) -> FloatArray:
+        """Entropies in nats, shape ``(P,)``; row ``p`` equals ``self[p].entropy()``."""
+        return _entropies(self.probs)
+
+    def means(self) -> FloatArray:
+        """Mean parameters, shape ``(P, d)``; row ``p`` equals ``self[p].mean()``."""
+        return _means(self.probs, self.thetas)
+
+
+def posterior(features: npt.ArrayLike, chosen: int, prior: Prior, beta: float = 1.0) -> Belief:
+    r"""The RRiC posterior ``B(θ | c, C)`` after one choice (paper, Eq. 2).
+
+    Args:
+        features: Feature rows of the choice set ``C``, shape ``(n, d)``, one row per element
+            (the grounding is the identity). Rows with equal features are distinct elements.
+        chosen: Index ``0 ≤ chosen < n`` of the chosen element.
+        prior: The prior over parameters (dimension ``d``).
+        beta: Rationality ``β ≥ 0``. ``0`` returns the prior; ``math.inf`` is the argmax limit:
+            ``P(c | θ, C) = 1/m`` when ``c`` is one of the ``m`` maximisers of ``θ·φ`` in ``C``
+            (within ``1e-9``), else 0.
+
+    Returns:
+        The posterior :class:`Belief`.
+
+    Raises:
+        InvalidArgumentError: For an empty set, an index out of range, mismatched shapes,
+            non-finite features, or a negative or NaN ``beta``.
+        ImpossibleObservationError: With ``beta = inf``, when no parameter with prior mass makes
+            the chosen element a maximiser.
+
+    Example:
+        Two options, the second chosen, a prior over "likes feature" and "dislikes feature":
+
+        >>> prior = Prior([[1.0], [-1.0]])
+        >>> b = posterior([[0.0], [1.0]], chosen=1, prior=prior, beta=1.0)
+        >>> b.probs.round(4).tolist()
+        [0.7311, 0.2689]
+    """
+    f = _float_array(features, "features", 2)
+    n = f.shape[0]
+    if n == 0:
+        raise InvalidArgumentError("features is empty; a choice set needs at least one element")
+    idx = _check_index(chosen, n)
+    batch = posterior_batch(f, np.ones((1, n), dtype=bool), np.array([idx]), prior, beta)
+    return batch[0]
+
+
+def _check_index(chosen: Any, n: int) -> int:
+    if isinstance(chosen, bool) or not isinstance(chosen, int | np.integer):
+        raise InvalidTypeError(f"chosen must be an integer index, got {chosen!r}")
+    if not 0 <= int(chosen) < n:
+        raise InvalidArgumentError(f"chosen must be in 0..{n - 1}, got {chosen}")
+    return int(chosen)
+
+
+def posterior_batch(
+    features: npt.ArrayLike,
+    members: npt.ArrayLike,
+    chosen: npt.ArrayLike | Sequence[int],
+    prior: Prior,
+    beta: float = 1.0,
+) -> BeliefBatch:
+    r"""Posteriors for many (choice set, chosen element) cases over one feature matrix.
+
+    Each case ``p`` is a subset of the rows of a shared feature matrix (the master set), given
+    by a membership mask, and the chosen row. Row ``p`` of the result equals
+    ``posterior(features[members[p]], position of chosen[p] in that subset, prior, beta)`` to
+    the last bit, whatever the other rows are.
+
+    Args:
+        features: Master feature matrix, shape ``(n, d)``.
+        members: Membership masks, shape ``(P, n)``, boolean; row ``p`` is the set ``C_p``.
+        chosen: Chosen row indices into ``features``, shape ``(P,)``; ``members[p, chosen[p]]``
+            must be true.
+        prior: The prior (dimension ``d``).
+        beta: Rationality, as in :func:`posterior`.
+
+    Returns:
+        A :class:`BeliefBatch` with ``.probs`` of shape ``(P, K)``.
+
+    Raises:
+        InvalidArgumentError: For mismatched shapes, an empty set, a chosen row outside its set,
+            non-finite features, a bad ``beta``, or ``β·reward`` beyond the float range.
+        ImpossibleObservationError: With ``beta = inf``, for a case no parameter can explain.
+
+    Notes:
+        Memory is bounded by processing the cases in chunks; time is ``O(P·K·n)``.
+
+    Example:
+        >>> prior = Prior([[1.0], [-1.0]])
+        >>> F = [[0.0], [1.0], [2.0]]
+        >>> masks = [[True, True, False], [True, True, True]]
+        >>> b = posterior_batch(F, masks, [1, 1], prior)
+        >>> b.probs.round(4).tolist()
+        [[0.7311, 0.2689], [0.5, 0.5]]
+    """
+    if not isinstance(prior, Prior):
+        raise InvalidTypeError(f"prior must be a Prior, got {type(prior).__name__}")
+    f = _float_array(features, "features", 2)
+    n, d = f.shape
+    if d != prior.dim:
+        raise InvalidArgumentError(
+            f"features have {d} columns but the prior's parameters have dimension {prior.dim}"
+        )
+    m = np.asarray(members)
+    if m.dtype != np.bool_:
+        raise InvalidTypeError(f"members must be a boolean array, got dtype {m.dtype}")
+    if m.ndim != 2 or m.shape[1] != n:
+        raise InvalidArgumentError(f"members must have shape (P, {n}), got {m.shape}")
+    try:
+        c = np.asarray(chosen)
+    except (TypeError, ValueError):
+        raise InvalidTypeError("chosen must be an array of integer indices") from None
+    if c.ndim != 1 or c.shape[0] != m.shape[0]:
+        raise InvalidArgumentError(f"chosen must have shape ({m.shape[0]},), got {c.shape}")
+    if c.size and not np.issubdtype(c.dtype, np.integer):
+        raise InvalidTypeError(f"chosen must hold integer indices, got dtype {c.dtype}")
+    c = c.astype(np.intp)
+    if np.any((c < 0) | (c >= n)):
+        bad = int(np.flatnonzero((c < 0) | (c >= n))[0])
+        raise InvalidArgumentError(f"chosen[{bad}] = {c[bad]} is outside 0..{n - 1}")
+    sizes = m.sum(axis=1)
+    if np.any(sizes == 0):
+        bad = int(np.flatnonzero(sizes == 0)[0])
+        raise InvalidArgumentError(f"members[{bad}] is an empty choice set")
+    inside = m[np.arange(m.shape[0]), c]
+    if not np.all(inside):
+        bad = int(np.flatnonzero(~inside)[0])
+        raise InvalidArgumentError(f"chosen[{bad}] = {c[bad]} is not a member of set {bad}")
+    b = _check_beta(beta)
+
+    P, K = m.shape[0], prior.k
+    if b == 0.0:
+        probs = np.broadcast_to(prior.weights, (P, K)).copy()
+        return BeliefBatch(_readonly(probs), prior.thetas)
+    rewards = linear_rewards(prior.thetas, f)  # (K, n)
+    chunk = max(1, _CHUNK_BYTES // (8 * K * max(n, 1)))
+    out = np.empty((P, K), dtype=np.float64)
+    for lo in range(0, P, chunk):
+        hi = min(P, lo + chunk)
+        if math.isinf(b):
+            out[lo:hi] = _argmax_chunk(rewards, m[lo:hi], c[lo:hi], prior.weights, lo)
+        else:
+            out[lo:hi] = _boltzmann_chunk(rewards, m[lo:hi], c[lo:hi], prior.weights, b)
+    return BeliefBatch(_readonly(out), prior.thetas)
+
+
+def _boltzmann_chunk(
+    rewards: FloatArray, members: BoolArray, chosen: IntArray, weights: FloatArray, beta: float
+) -> FloatArray:
+    """Posterior rows for finite ``beta > 0`` (log-sum-exp over each set, then over K)."""
+    try:
+        with np.errstate(over="raise", invalid="raise"):
+            x = beta * rewards  # (K, n)
+    except FloatingPointError:
+        raise InvalidArgumentError(
+            f"beta * reward overflows float64 (beta={beta}); rescale the rewards or beta"
+        ) from None
+    if not np.all(np.isfinite(x)):
+        raise InvalidArgumentError(
+            f"beta * reward overflows float64 (beta={beta}); rescale the rewards or beta"
+        )
+    masked = np.where(members[:, None, :], x[None, :, :], -np.inf)  # (p, K, n)
+    top = masked.max(axis=2)  # (p, K), finite: every set is non-empty
+    with np.errstate(under="ignore"):
+        # exp(-inf) = 0 for non-members; underflow to 0 is the intended log-sum-exp behaviour.
+        scaled = np.exp(masked - top[:, :, None])
+        total = _row_sum(scaled)  # in element order: members and masks give the same bits
+        loglik = x[:, chosen].T - top - np.log(total)  # (p, K)
+        with np.errstate(divide="ignore"):
+            logw = np.where(weights > 0, np.log(np.where(weights > 0, weights, 1.0)), -np.inf)
+        lp = loglik + logw[None, :]
+        lp_top = lp.max(axis=1, keepdims=True)
+        unnorm = np.exp(lp - lp_top)
+    probs: FloatArray = unnorm / _row_sum(unnorm)[:, None]
+    return probs
+
+
+def _argmax_chunk(
+    rewards: FloatArray, members: BoolArray, chosen: IntArray, weights: FloatArray, offset: int
+) -> FloatArray:
+    """Posterior rows for ``beta = +inf``: uniform likelihood over the maximisers."""
+    masked = np.where(members[:, None, :], rewards[None, :, :], -np.inf)  # (p, K, n)
+    top = masked.max(axis=2)
+    is_max = members[:, None, :] & (rewards[None, :, :] >= top[:, :, None] - ARGMAX_TOL)
+    count = is_max.sum(axis=2)  # (p, K) >= 1
+    rows = np.arange(members.shape[0])
+    chosen_max = is_max[rows, :, chosen]  # (p, K)
+    lik = np.where(chosen_max, 1.0 / count, 0.0)
+    unnorm = lik * weights[None, :]
+    total = _row_sum(unnorm)
+    if np.any(total <= 0):
+        bad = offset + int(np.flatnonzero(total <= 0)[0])
+        raise ImpossibleObservationError(
+            f"case {bad}: with beta = inf the chosen element maximises the reward of no "
+            "parameter with prior mass, so the observation is impossible under the model"
+        )
+    probs: FloatArray = unnorm / total[:, None]
+    return probs
