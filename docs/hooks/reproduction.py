@@ -1,0 +1,137 @@
+"""MkDocs hooks: generated reproduction outputs and the proof write-ups.
+
+* ``on_pre_build``: the Reproduction page snippet-includes ``docs/reproduction/generated/``
+  (``summary.md``, ``claims.md``, ``figures.md`` and the ``fig_*.png`` they show). When those
+  files are missing (a fresh clone), this hook fills the folder by running
+  ``csmisspec reproduce`` (arguments from ``CSMISSPEC_DOCS_REPRODUCE_ARGS``, default
+  ``--smoke``), so a plain ``mkdocs build --strict`` always builds from generated numbers. If
+  the installed package has no ``reproduce`` command yet, it writes a notice instead; if the
+  command exists and fails, the build fails. ``scripts/build_docs.sh`` always regenerates.
+  ``figures.md`` is written here from the ``fig_*.png`` files unless the reproduction wrote one.
+* ``on_page_markdown``: a line ``<!-- proof: NAME -->`` is replaced by ``proofs/NAME.md`` (in a
+  collapsible block) when that write-up exists, otherwise by a pointer to the repository file.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import re
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+from mkdocs.exceptions import PluginError
+
+log = logging.getLogger("mkdocs.hooks.reproduction")
+
+ROOT = Path(__file__).resolve().parents[2]
+GENERATED = ROOT / "docs" / "reproduction" / "generated"
+PROOFS = ROOT / "proofs"
+REQUIRED = ("summary.md", "claims.md")
+
+_PROOF = re.compile(r"^<!-- proof: (?P<name>[A-Za-z0-9_]+) -->$", re.MULTILINE)
+
+
+def _has_reproduce() -> bool:
+    probe = subprocess.run(
+        [sys.executable, "-m", "csmisspec_theory.cli", "reproduce", "--help"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    return probe.returncode == 0
+
+
+def generate(out: Path = GENERATED, args: str | None = None) -> bool:
+    """Run ``csmisspec reproduce --out OUT ARGS``; return False if the command does not exist."""
+    if not _has_reproduce():
+        return False
+    extra = shlex.split(
+        args if args is not None else os.environ.get("CSMISSPEC_DOCS_REPRODUCE_ARGS", "--smoke")
+    )
+    out.mkdir(parents=True, exist_ok=True)
+    cmd = [sys.executable, "-m", "csmisspec_theory.cli", "reproduce", "--out", str(out), *extra]
+    log.info("generating the reproduction outputs: %s", " ".join(cmd))
+    env = dict(os.environ, MPLBACKEND="Agg")
+    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, check=False, env=env)
+    if done.returncode != 0:
+        raise PluginError(
+            f"`{' '.join(cmd)}` failed with status {done.returncode}:\n{done.stderr[-4000:]}"
+        )
+    missing = [name for name in REQUIRED if not (out / name).is_file()]
+    if missing:
+        raise PluginError(f"`csmisspec reproduce` did not write {missing} into {out}")
+    return True
+
+
+_NOTICE = """!!! warning "Not generated in this build"
+
+    This build found no `csmisspec reproduce` command, so the {what} could not be generated.
+    Run `bash scripts/build_docs.sh` with a package that has it.
+"""
+
+
+def _write_figures_index(out: Path) -> None:
+    """List every ``fig_*.png`` as a figure, unless the reproduction wrote ``figures.md``."""
+    index = out / "figures.md"
+    marker = "<!-- written by docs/hooks/reproduction.py -->"
+    if index.is_file() and marker not in index.read_text(encoding="utf-8"):
+        return
+    figures = sorted(out.glob("fig_*.png"))
+    lines = [marker, ""]
+    if not figures:
+        lines.append("*No figures were generated in this build.*")
+    for fig in figures:
+        title = fig.stem.removeprefix("fig_").replace("_", " ")
+        lines += [
+            "<figure markdown>",
+            f"  ![{title}](generated/{fig.name}){{ loading=lazy }}",
+            f"  <figcaption>{title} (<code>{fig.name}</code>)</figcaption>",
+            "</figure>",
+            "",
+        ]
+    index.write_text("\n".join(lines) + "\n", encoding="utf-8")
+
+
+def on_pre_build(config: Any) -> None:
+    """Make sure the generated reproduction files exist before MkDocs collects the files."""
+    if not all((GENERATED / name).is_file() for name in REQUIRED):
+        if not generate():
+            log.info("no `csmisspec reproduce` command: writing notices into %s", GENERATED)
+            GENERATED.mkdir(parents=True, exist_ok=True)
+            (GENERATED / "summary.md").write_text(
+                _NOTICE.format(what="summary tables"), encoding="utf-8"
+            )
+            (GENERATED / "claims.md").write_text(
+                _NOTICE.format(what="claim checks"), encoding="utf-8"
+            )
+    _write_figures_index(GENERATED)
+
+
+def _proof_block(match: re.Match[str]) -> str:
+    name = match.group("name")
+    path = PROOFS / f"{name}.md"
+    script = PROOFS / f"{name}.py"
+    checked = (
+        f"machine-checked by `proofs/{name}.py` (collected by `pytest`, run by "
+        "`csmisspec verify`)"
+        if script.is_file()
+        else f"the machine check belongs in `proofs/{name}.py`"
+    )
+    if not path.is_file():
+        return f"*The write-up of this proof is `proofs/{name}.md` in the repository; {checked}.*"
+    body = path.read_text(encoding="utf-8")
+    # Demote headings so the write-up nests under the page's own sections.
+    body = re.sub(r"^(#{1,5}) ", r"\1## ", body, flags=re.MULTILINE)
+    indented = "\n".join(("    " + line) if line.strip() else "" for line in body.splitlines())
+    title = f"Proof write-up: proofs/{name}.md"
+    return f'{checked[0].upper()}{checked[1:]}.\n\n??? abstract "{title}"\n\n{indented}\n'
+
+
+def on_page_markdown(markdown: str, **kwargs: Any) -> str:
+    """Insert the proof write-ups that exist; point to the repository for the others."""
+    return _PROOF.sub(_proof_block, markdown)

@@ -1,0 +1,137 @@
+# Documentation site: MkDocs 1.x + Material (MkDocs 2 does not run Material: pin mkdocs<2).
+# Build:   bash scripts/build_docs.sh            (regenerates the reproduction, then builds)
+#          .venv/bin/mkdocs build --strict        (uses what docs/reproduction/generated holds)
+# Read it: open site/index.html (works from file://, search included, no network needed).
+site_name: csmisspec-theory
+site_description: >-
+  Choice-set misspecification in reward inference (Freedman, Shah & Dragan, 2020):
+  classification, exact Boltzmann inference, gridworld planning and the paper's reproduction.
+site_url: ""
+strict: true
+use_directory_urls: false  # file:// reading needs explicit index.html links
+
+theme:
+  name: material
+  font: false              # no Google Fonts: system fonts, nothing fetched at reading time
+  features:
+    - navigation.tabs
+    - navigation.sections
+    - navigation.top
+    - navigation.footer
+    - navigation.indexes
+    - content.code.copy
+    - search.highlight
+  palette:
+    - scheme: default
+      primary: deep orange
+      accent: indigo
+
+extra:
+  polyfills:
+    # The offline plugin would add this shim from a CDN; ship it instead.
+    - assets/vendor/iframe-worker/shim.js
+
+extra_css:
+  - assets/vendor/katex/katex.min.css
+  - stylesheets/extra.css
+extra_javascript:
+  - assets/vendor/katex/katex.min.js
+  - assets/vendor/katex/contrib/auto-render.min.js
+  - javascripts/katex-init.js
+
+hooks:
+  - docs/hooks/reproduction.py
+
+plugins:
+  - search
+  - offline
+  - mkdocstrings:
+      default_handler: python
+      handlers:
+        python:
+          paths: ["."]
+          options:
+            extensions:
+              - docs/hooks/griffe_sphinx.py:SphinxToMarkdown
+            docstring_style: google
+            docstring_section_style: table
+            show_source: false
+            show_root_heading: true
+            show_root_full_path: false
+            show_symbol_type_heading: true
+            show_symbol_type_toc: true
+            show_signature_annotations: true
+            separate_signature: true
+            signature_crossrefs: true
+            members_order: source
+            merge_init_into_class: true
+            filters: ["!^_"]
+            heading_level: 2
+
+markdown_extensions:
+  - abbr
+  - admonition
+  - attr_list
+  - def_list
+  - footnotes
+  - md_in_html
+  - tables
+  - toc:
+      permalink: true
+  - pymdownx.arithmatex:
+      generic: true
+  - pymdownx.details
+  - pymdownx.highlight:
+      anchor_linenums: true
+  - pymdownx.inlinehilite
+  - pymdownx.superfences
+  - pymdownx.tabbed:
+      alternate_style: true
+  - pymdownx.snippets:
+      base_path: ["."]
+      check_paths: true
+
+exclude_docs: |
+  hooks/
+  examples/
+  reproduction/generated/*.md
+  assets/vendor/README.md
+
+not_in_nav: |
+  reproduction/generated/
+
+validation:
+  omitted_files: warn
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn
+
+nav:
+  - Home: index.md
+  - Tutorial:
+      - tutorial/index.md
+      - Classify and infer: tutorial/classify.md
+      - The gridworld: tutorial/gridworld.md
+  - How-to guides:
+      - how-to/index.md
+      - Reproduce the paper: how-to/reproduce.md
+      - Property-test your reward learner: how-to/property-test.md
+      - Load your own lava map: how-to/lava-map.md
+      - Run a large experiment: how-to/large-experiment.md
+  - Explanation:
+      - explanation/index.md
+      - RRiC inference: explanation/rric.md
+      - The classification: explanation/classification.md
+      - The symmetry theorem: explanation/symmetry.md
+      - The worst case (B3): explanation/worst-case.md
+      - Conventions: explanation/conventions.md
+  - Reference:
+      - reference/index.md
+      - Choice sets and the classifier: reference/choices.md
+      - Inference: reference/inference.md
+      - Measures: reference/measures.md
+      - Symmetric distributions: reference/symmetry.md
+      - Errors: reference/errors.md
+      - Gridworld: reference/gridworld.md
+      - Hypothesis strategies: reference/strategies.md
+  - Reproduction: reproduction/index.md

@@ -1,0 +1,83 @@
+"""The documentation cannot rot: its examples run, and the reference covers the public API.
+
+* Every ``docs/examples/*.py`` (embedded in the tutorial and how-to pages with snippets) runs as
+  a user would run it: a fresh interpreter, warnings as errors, in a scratch directory. An
+  example that uses a public name ``cs.NAME`` not (yet) exported by ``csmisspec_theory`` is
+  skipped, naming what is missing; nothing else skips it.
+* Every name in ``csmisspec_theory.__all__`` is documented by a ``::: module`` directive of the
+  reference pages (the module's ``__all__`` lists it), and every snippet the pages include
+  exists.
+"""
+
+from __future__ import annotations
+
+import importlib
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import csmisspec_theory as cs
+
+ROOT = Path(__file__).resolve().parents[1]
+DOCS = ROOT / "docs"
+EXAMPLES = sorted((DOCS / "examples").glob("*.py"))
+# Arguments that keep an example within seconds.
+ARGS = {"large_experiment.py": ["200", "2"]}
+
+
+def _missing_names(source: str) -> list[str]:
+    used = sorted(set(re.findall(r"\bcs\.([A-Za-z_]\w*)", source)))
+    return [name for name in used if not hasattr(cs, name)]
+
+
+@pytest.mark.parametrize("example", EXAMPLES, ids=lambda p: p.name)
+def test_example_runs(example: Path, tmp_path: Path) -> None:
+    missing = _missing_names(example.read_text(encoding="utf-8"))
+    if missing:
+        pytest.skip(f"csmisspec_theory does not export {missing} yet")
+    env = dict(os.environ, MPLBACKEND="Agg", PYTHONWARNINGS="error")
+    done = subprocess.run(
+        [sys.executable, str(example), *ARGS.get(example.name, [])],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert done.returncode == 0, f"{example.name} failed:\n{done.stdout}\n{done.stderr}"
+    assert done.stdout.strip(), f"{example.name} printed nothing"
+
+
+def test_examples_exist() -> None:
+    assert len(EXAMPLES) >= 5
+
+
+def _reference_modules() -> list[str]:
+    text = "\n".join(p.read_text(encoding="utf-8") for p in (DOCS / "reference").glob("*.md"))
+    return re.findall(r"^::: ([\w.]+)", text, flags=re.MULTILINE)
+
+
+def test_every_public_name_is_in_the_reference() -> None:
+    documented: set[str] = set()
+    for module_name in _reference_modules():
+        module = importlib.import_module(module_name)
+        documented.update(getattr(module, "__all__", ()))
+    missing = sorted(set(cs.__all__) - documented - {"__version__"})
+    assert not missing, f"public names without a reference entry: {missing}"
+
+
+def test_every_snippet_exists() -> None:
+    pages = [p for p in DOCS.rglob("*.md") if "generated" not in p.parts]
+    generated = "docs/reproduction/generated/"
+    for page in pages:
+        for target in re.findall(
+            r'^\s*--8<-- "([^"]+)"', page.read_text(encoding="utf-8"), flags=re.M
+        ):
+            if target.startswith(generated):
+                continue  # written at build time by docs/hooks/reproduction.py
+            assert (ROOT / target).is_file(), f"{page.relative_to(ROOT)} includes {target}"
