@@ -1,0 +1,332 @@
+r"""Evaluation of choice-set tuples ``⟨C_R, C_H⟩`` in a gridworld: SPEC §2.5, paper Section 4.3.
+
+For a tuple of trajectory sets, the optimal human picks ``c_H`` (true reward ``θ*·φ(ξ)``), the
+robot infers ``B_H = B(· | c_H, C_H)`` and ``B_R = B(· | c_H, C_R)``, plans with each belief's
+mean parameters and is scored by the true reward:
+
+* entropy change ``ΔH = H(B_H) − H(B_R)``;
+* regret ``θ*·φ(ξ*(θ̄_H)) − θ*·φ(ξ*(θ̄_R))``.
+
+:func:`evaluate_pairs` evaluates many tuples over one master set in one call: one batched
+posterior for all the beliefs and one batched DP for all the distinct mean parameters.
+:func:`evaluate_pair` is a batch of one, so the two agree exactly.
+"""
+
+from __future__ import annotations
+
+import numbers
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.choices import Classification, classify
+from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
+from csmisspec_theory.gridworld.planning import Trajectory, _thetas, optimal_trajectories
+from csmisspec_theory.gridworld.world import Gridworld
+from csmisspec_theory.inference import Belief, Prior, linear_rewards, posterior_batch
+
+__all__ = ["EVALUATION_TOL", "PairEvaluation", "evaluate_pair", "evaluate_pairs"]
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+
+EVALUATION_TOL = 1e-9
+"""Tolerance of the classification in pair evaluation (feature counts are float sums)."""
+
+
+@dataclass(frozen=True, eq=False)
+class PairEvaluation:
+    r"""The evaluation of one tuple ``⟨C_R, C_H⟩`` (SPEC §2.5).
+
+    Attributes:
+        entropy_change: ``ΔH = H(B_H) − H(B_R)`` in nats; positive means overconfidence.
+        regret: ``θ*·φ(plan_h) − θ*·φ(plan_r)``; can be negative.
+        classification: The class of the tuple (never DETECTABLE), computed with the true
+            reward and ``tol = 1e-9``; its ``human_choice`` is ``c_H``.
+        belief_h: ``B_H = B(· | c_H, C_H)``.
+        belief_r: ``B_R = B(· | c_H, C_R)``.
+        human_choice: ``c_H``, the optimal human's choice.
+        human_choice_index: The row of ``c_H`` in the master list of :func:`evaluate_pairs`
+            (for :func:`evaluate_pair`: its position in ``robot``).
+        mean_h: ``θ̄_H``, the mean of ``B_H``, shape ``(3,)``.
+        mean_r: ``θ̄_R``, shape ``(3,)``.
+        plan_h: ``ξ*(θ̄_H)``, the optimal trajectory for ``θ̄_H``.
+        plan_r: ``ξ*(θ̄_R)``.
+        return_h: ``θ*·φ(plan_h)``.
+        return_r: ``θ*·φ(plan_r)``.
+    """
+
+    entropy_change: float
+    regret: float
+    classification: Classification[Trajectory]
+    belief_h: Belief
+    belief_r: Belief
+    human_choice: Trajectory
+    human_choice_index: int
+    mean_h: FloatArray
+    mean_r: FloatArray
+    plan_h: Trajectory
+    plan_r: Trajectory
+    return_h: float
+    return_r: float
+
+    def __repr__(self) -> str:
+        return (
+            f"PairEvaluation(class={self.classification.code}, "
+            f"entropy_change={self.entropy_change:.6g}, regret={self.regret:.6g})"
+        )
+
+
+def _rows(spec: object, n: int, where: str) -> IntArray:
+    """Parse one choice set of a pair: a boolean mask of length ``n`` or distinct row indices.
+
+    Returns the rows in increasing (master) order.
+    """
+    if isinstance(spec, np.ndarray) and spec.dtype == np.bool_:
+        if spec.shape != (n,):
+            raise InvalidArgumentError(
+                f"{where}: a membership mask must have shape ({n},), got {spec.shape}"
+            )
+        rows: IntArray = np.flatnonzero(spec).astype(np.intp)
+    else:
+        if isinstance(spec, str | bytes) or not isinstance(spec, Iterable):
+            raise InvalidTypeError(
+                f"{where} must be a boolean mask or a sequence of master indices, got {spec!r}"
+            )
+        items = list(spec)
+        for i in items:
+            if isinstance(i, bool | np.bool_) or not isinstance(i, numbers.Integral):
+                raise InvalidTypeError(
+                    f"{where} must hold integer master indices, got {i!r} ({type(i).__name__})"
+                )
+        rows = np.array(items, dtype=np.intp)
+        if rows.size and (rows.min() < 0 or rows.max() >= n):
+            bad = int(rows[(rows < 0) | (rows >= n)][0])
+            raise InvalidArgumentError(f"{where}: index {bad} is outside the master set 0..{n - 1}")
+        rows = np.sort(rows)
+        if rows.size > 1 and bool((np.diff(rows) == 0).any()):
+            dup = int(rows[1:][np.diff(rows) == 0][0])
+            raise InvalidArgumentError(f"{where}: master index {dup} appears more than once")
+    if rows.size == 0:
+        raise InvalidArgumentError(f"{where} is empty; a choice set needs at least one element")
+    return rows
+
+
+def _check_common(
+    world: object, theta_star: npt.ArrayLike, prior: object
+) -> tuple[Gridworld, FloatArray, Prior]:
+    if not isinstance(world, Gridworld):
+        raise InvalidTypeError(f"world must be a Gridworld, got {type(world).__name__}")
+    if not isinstance(prior, Prior):
+        raise InvalidTypeError(f"prior must be a Prior, got {type(prior).__name__}")
+    if prior.dim != 3:
+        raise InvalidArgumentError(
+            f"prior parameters must have dimension 3 (w_lava, w_goal, w_alive), got {prior.dim}"
+        )
+    return world, _thetas(theta_star, "theta_star", single=True)[0], prior
+
+
+def evaluate_pairs(
+    world: Gridworld,
+    master: Sequence[Trajectory],
+    pairs: Iterable[tuple[Any, Any]],
+    theta_star: npt.ArrayLike,
+    prior: Prior,
+    beta: float = 1.0,
+    *,
+    chunk_size: int | None = None,
+) -> list[PairEvaluation]:
+    r"""Evaluate many tuples ``⟨C_R, C_H⟩`` drawn from one master set (SPEC §2.5).
+
+    Each pair is ``(robot, human)``; each side is a boolean membership mask of length
+    ``len(master)`` or a collection of distinct master indices. Either way the set is taken
+    **in master order** (SPEC §3: choice sets are kept in master-set order, so ties break the
+    same way in a tuple and in its swap).
+
+    Args:
+        world: The gridworld the trajectories belong to.
+        master: The master list of trajectories (usually :func:`master_choice_set`); the
+            feature matrix of the posteriors is built from it.
+        pairs: The tuples, ``(robot, human)`` each.
+        theta_star: The true parameters ``θ*``, shape ``(3,)``.
+        prior: The prior over parameters (dimension 3).
+        beta: Rationality ``β`` of the Boltzmann model.
+        chunk_size: Passed to the batched DP; never changes the results.
+
+    Returns:
+        One :class:`PairEvaluation` per pair, in order. Row ``p`` is exactly what
+        :func:`evaluate_pair` returns for the same sets (up to ``human_choice_index``), whatever
+        the other pairs are.
+
+    Raises:
+        InvalidTypeError: For a wrong type of world, prior, master element or set spec.
+        InvalidArgumentError: For an empty master or set, an index out of range or repeated, a
+            mask of the wrong length, bad ``theta_star`` or ``beta``.
+        UndefinedMeasureError: When a tuple is DETECTABLE (``c_H ∉ C_R``): ``B_R`` is
+            undefined. The message names the pair.
+
+    Example:
+        >>> import numpy as np
+        >>> from csmisspec_theory.inference import circle_prior, default_theta_star
+        >>> from csmisspec_theory.gridworld import Gridworld, master_choice_set
+        >>> world = Gridworld(np.array([[0, .5, 0], [0, 1, 0], [0, 0, 0]]), horizon=4)
+        >>> prior = circle_prior(36)
+        >>> master, ts = master_choice_set(world, prior), default_theta_star(36)
+        >>> best = max(range(len(master)), key=lambda i: master[i].return_under(ts))
+        >>> everything = range(len(master))
+        >>> a1, a2 = evaluate_pairs(world, master, [([best], everything), (everything, [best])],
+        ...                         ts, prior)
+        >>> str(a1.classification.code), str(a2.classification.code)
+        ('A1', 'A2')
+        >>> a1.regret == -a2.regret
+        True
+
+    Notes:
+        Cost: one classification per pair (Python), one :func:`posterior_batch` over ``2P``
+        cases, and one batched DP over the distinct mean parameters.
+    """
+    w, t_star, pr = _check_common(world, theta_star, prior)
+    items = list(master)
+    if not items:
+        raise InvalidArgumentError("master is empty; it must hold at least one trajectory")
+    for i, traj in enumerate(items):
+        if not isinstance(traj, Trajectory):
+            raise InvalidTypeError(f"master[{i}] must be a Trajectory, got {type(traj).__name__}")
+    n = len(items)
+    features = np.stack([traj.features for traj in items])
+    values = linear_rewards(t_star[None, :], features)[0]
+    reward = {traj: float(v) for traj, v in zip(items, values.tolist(), strict=True)}
+
+    classes: list[Classification[Trajectory]] = []
+    chosen_h: list[int] = []
+    chosen_r: list[int] = []
+    masks_h: list[IntArray] = []
+    masks_r: list[IntArray] = []
+    for p, pair in enumerate(pairs):
+        if isinstance(pair, str | bytes) or not isinstance(pair, Sequence) or len(pair) != 2:
+            raise InvalidTypeError(f"pairs[{p}] must be a (robot, human) pair, got {pair!r}")
+        rows_r = _rows(pair[0], n, f"pairs[{p}] robot set")
+        rows_h = _rows(pair[1], n, f"pairs[{p}] human set")
+        robot = [items[i] for i in rows_r.tolist()]
+        human = [items[i] for i in rows_h.tolist()]
+        result = classify(robot, human, reward, tol=EVALUATION_TOL)
+        if result.detectable:
+            raise UndefinedMeasureError(
+                f"pairs[{p}] is DETECTABLE: the human's choice is not in the robot's set, so the "
+                "robot's belief B_R is undefined and so are entropy change and regret"
+            )
+        c_h = result.human_choice
+        chosen_r.append(int(rows_r[robot.index(c_h)]))
+        chosen_h.append(int(rows_h[human.index(c_h)]))
+        masks_r.append(rows_r)
+        masks_h.append(rows_h)
+        classes.append(result)
+
+    count = len(classes)
+    if count == 0:
+        return []
+    members = np.zeros((2 * count, n), dtype=bool)
+    for p in range(count):
+        members[p, masks_h[p]] = True
+        members[count + p, masks_r[p]] = True
+    beliefs = posterior_batch(features, members, np.array(chosen_h + chosen_r), pr, beta)
+    entropies = beliefs.entropies()
+    means = beliefs.means()
+    distinct, inverse = np.unique(means, axis=0, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    plans = optimal_trajectories(w, distinct, chunk_size=chunk_size)
+    plan_features = np.stack([plan.features for plan in plans])
+    returns = linear_rewards(t_star[None, :], plan_features)[0]
+
+    out = []
+    for p in range(count):
+        ih, ir = int(inverse[p]), int(inverse[count + p])
+        ret_h, ret_r = float(returns[ih]), float(returns[ir])
+        mean_h, mean_r = means[p], means[count + p]
+        out.append(
+            PairEvaluation(
+                entropy_change=float(entropies[p] - entropies[count + p]),
+                regret=ret_h - ret_r,
+                classification=classes[p],
+                belief_h=beliefs[p],
+                belief_r=beliefs[count + p],
+                human_choice=classes[p].human_choice,
+                human_choice_index=chosen_r[p],
+                mean_h=mean_h,
+                mean_r=mean_r,
+                plan_h=plans[ih],
+                plan_r=plans[ir],
+                return_h=ret_h,
+                return_r=ret_r,
+            )
+        )
+    return out
+
+
+def evaluate_pair(
+    world: Gridworld,
+    robot: Sequence[Trajectory],
+    human: Sequence[Trajectory],
+    theta_star: npt.ArrayLike,
+    prior: Prior,
+    beta: float = 1.0,
+) -> PairEvaluation:
+    r"""Evaluate one tuple ``⟨C_R, C_H⟩`` of trajectory sets (SPEC §2.5).
+
+    The sets are used in the order given (it breaks ties). This is literally
+    :func:`evaluate_pairs` on the master list ``robot + human`` with the pair
+    ``(range(len(robot)), range(len(robot), len(robot) + len(human)))``.
+
+    Args:
+        world: The gridworld.
+        robot: The robot's assumed set ``C_R``, distinct trajectories.
+        human: The human's real set ``C_H``, distinct trajectories.
+        theta_star: The true parameters ``θ*``, shape ``(3,)``.
+        prior: The prior over parameters (dimension 3).
+        beta: Rationality ``β``.
+
+    Returns:
+        The :class:`PairEvaluation`.
+
+    Raises:
+        InvalidArgumentError: For an empty set or one holding a trajectory twice, bad
+            ``theta_star`` or ``beta``.
+        InvalidTypeError: For a wrong type of world, prior or set element.
+        UndefinedMeasureError: When the tuple is DETECTABLE.
+
+    Example:
+        >>> import numpy as np
+        >>> from csmisspec_theory.inference import circle_prior, default_theta_star
+        >>> from csmisspec_theory.gridworld import Gridworld, master_choice_set
+        >>> world = Gridworld(np.array([[0, .5, 0], [0, 1, 0], [0, 0, 0]]), horizon=4)
+        >>> prior = circle_prior(36)
+        >>> m, ts = master_choice_set(world, prior), default_theta_star(36)
+        >>> best = max(m, key=lambda t: t.return_under(ts))
+        >>> a1 = evaluate_pair(world, [best], m, ts, prior)
+        >>> a2 = evaluate_pair(world, m, [best], ts, prior)
+        >>> (str(a1.classification.code), str(a2.classification.code))
+        ('A1', 'A2')
+        >>> a1.regret == -a2.regret, a1.entropy_change == -a2.entropy_change
+        (True, True)
+    """
+    r = list(robot)
+    h = list(human)
+    for name, items in (("robot", r), ("human", h)):
+        if not items:
+            raise InvalidArgumentError(f"{name} is empty; a choice set needs at least one element")
+        for i, traj in enumerate(items):
+            if not isinstance(traj, Trajectory):
+                raise InvalidTypeError(
+                    f"{name}[{i}] must be a Trajectory, got {type(traj).__name__}"
+                )
+    return evaluate_pairs(
+        world,
+        r + h,
+        [(range(len(r)), range(len(r), len(r) + len(h)))],
+        theta_star,
+        prior,
+        beta,
+    )[0]

@@ -1,0 +1,513 @@
+r"""Exact finite-horizon planning in a gridworld, trajectories and the master choice set.
+
+The dynamic programme of SPEC §3: with ``h`` steps left, ``V_0 = 0`` and
+
+.. math::
+
+    V_h(s) = \max_a \bigl[\theta\cdot\phi(s') + (0 \text{ if } s' \text{ is the goal else }
+    V_{h-1}(s'))\bigr], \qquad s' = T(s, a),
+
+solved for many parameter vectors at once. The optimal trajectory rolls out from the start,
+taking at each step the first action (order N, NE, E, SE, S, SW, W, NW) whose value is within
+``1e-9`` of the best, and stops on entering the goal or after ``horizon`` moves.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.gridworld.world import (
+    ACTION_NAMES,
+    Cell,
+    Gridworld,
+    _action_index,
+)
+from csmisspec_theory.inference import ARGMAX_TOL, Prior, linear_rewards
+
+__all__ = [
+    "DEFAULT_CHUNK_BYTES",
+    "MASTER_SET_TOL",
+    "Trajectory",
+    "master_choice_set",
+    "optimal_trajectories",
+    "optimal_trajectory",
+    "optimal_values",
+    "rollout",
+]
+
+FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+
+DEFAULT_CHUNK_BYTES = 64 * 2**20
+"""Bytes of value tables kept per chunk of parameters (``horizon × S × chunk`` floats)."""
+
+MASTER_SET_TOL = 1e-9
+"""Feature counts whose largest componentwise difference is at most this are the same choice."""
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Trajectory:
+    r"""A trajectory ``ξ = (s_0, …, s_T)`` of a gridworld, a frozen value usable as a choice.
+
+    Two trajectories are equal, and hash equal, exactly when their cell sequences are equal
+    (SPEC §3); the other attributes are derived from the cells and the world. Build them with
+    :func:`optimal_trajectory`, :func:`optimal_trajectories` or :func:`rollout` rather than by
+    hand.
+
+    Attributes:
+        cells: ``(s_0, …, s_T)``, each ``(row, col)``; ``s_0`` is the start cell.
+        actions: The ``T`` action indices taken (see :data:`~.world.ACTION_NAMES`).
+        features: ``φ(ξ) = Σ_{t=1..T} φ(s_t)``, shape ``(3,)`` ``(lava, goal, alive)``,
+            read-only. The start cell is not counted at ``t = 0``.
+        ends_at_goal: Whether ``s_T`` is the goal.
+
+    Raises:
+        InvalidArgumentError: When ``actions`` does not have one entry per move or
+            ``features`` is not a finite ``(3,)`` vector.
+    """
+
+    cells: tuple[Cell, ...]
+    actions: tuple[int, ...]
+    features: FloatArray
+    ends_at_goal: bool
+    _hash: int = field(init=False, compare=False)
+
+    def __post_init__(self) -> None:
+        cells = tuple((int(r), int(c)) for r, c in self.cells)
+        if not cells:
+            raise InvalidArgumentError("cells must hold at least the start cell")
+        if len(self.actions) != len(cells) - 1:
+            raise InvalidArgumentError(
+                f"actions must have one entry per move: {len(cells) - 1} moves, "
+                f"got {len(self.actions)} actions"
+            )
+        feats = np.array(self.features, dtype=np.float64)
+        if feats.shape != (3,) or not np.all(np.isfinite(feats)):
+            raise InvalidArgumentError(
+                f"features must be a finite vector of shape (3,), got {self.features!r}"
+            )
+        feats.setflags(write=False)
+        object.__setattr__(self, "cells", cells)
+        object.__setattr__(self, "actions", tuple(int(a) for a in self.actions))
+        object.__setattr__(self, "features", feats)
+        object.__setattr__(self, "ends_at_goal", bool(self.ends_at_goal))
+        object.__setattr__(self, "_hash", hash(cells))
+
+    def __eq__(self, other: object) -> bool:
+        if self is other:
+            return True
+        if not isinstance(other, Trajectory):
+            return NotImplemented
+        return self._hash == other._hash and self.cells == other.cells
+
+    def __hash__(self) -> int:
+        return self._hash
+
+    @property
+    def length(self) -> int:
+        """Number of moves ``T``."""
+        return len(self.cells) - 1
+
+    @property
+    def action_names(self) -> tuple[str, ...]:
+        """The actions as names (``"N"``, ``"NE"``, …)."""
+        return tuple(ACTION_NAMES[a] for a in self.actions)
+
+    def return_under(self, theta: npt.ArrayLike) -> float:
+        """The return ``θ·φ(ξ)`` under parameters ``theta`` (shape ``(3,)``).
+
+        Computed with :func:`~csmisspec_theory.inference.linear_rewards`, so it agrees to the
+        last bit with every other return the package computes.
+
+        Raises:
+            InvalidArgumentError: When ``theta`` is not a finite vector of shape ``(3,)``.
+        """
+        t = _thetas(theta, "theta", single=True)
+        return float(linear_rewards(t, self.features[None, :])[0, 0])
+
+    def __repr__(self) -> str:
+        f = self.features
+        return (
+            f"Trajectory(T={self.length}, end={self.cells[-1]}, goal={self.ends_at_goal}, "
+            f"features=({f[0]:.4g}, {f[1]:.4g}, {f[2]:.4g}))"
+        )
+
+
+def _thetas(theta: npt.ArrayLike, name: str, *, single: bool = False) -> FloatArray:
+    """Validate parameters: ``(3,)`` when ``single`` else ``(M, 3)``; returns ``(M, 3)``."""
+    try:
+        arr = np.asarray(theta, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidTypeError(f"{name} must be an array of real numbers, got {theta!r}") from None
+    want = "(3,)" if single else "(M, 3)"
+    if (single and arr.shape != (3,)) or (not single and (arr.ndim != 2 or arr.shape[1] != 3)):
+        raise InvalidArgumentError(
+            f"{name} must have shape {want} (w_lava, w_goal, w_alive), got shape {arr.shape}"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise InvalidArgumentError(f"{name} must be finite; it holds NaN or infinite values")
+    return arr.reshape(-1, 3)
+
+
+def _check_world(world: object) -> Gridworld:
+    if not isinstance(world, Gridworld):
+        raise InvalidTypeError(f"world must be a Gridworld, got {type(world).__name__}")
+    return world
+
+
+def _chunk_rows(world: Gridworld, chunk_size: int | None) -> int:
+    if chunk_size is None:
+        # Keep one (S, chunk) value table near the size of a core's L2 cache, and all the
+        # horizon's tables within DEFAULT_CHUNK_BYTES.
+        by_cache = _CACHE_BYTES // (8 * world.n_states)
+        by_memory = DEFAULT_CHUNK_BYTES // (8 * world.n_states * (world.horizon + 2))
+        return max(1, min(by_cache, by_memory))
+    if isinstance(chunk_size, bool) or not isinstance(chunk_size, int | np.integer):
+        raise InvalidTypeError(f"chunk_size must be an integer or None, got {chunk_size!r}")
+    if chunk_size < 1:
+        raise InvalidArgumentError(f"chunk_size must be >= 1, got {chunk_size}")
+    return int(chunk_size)
+
+
+_CACHE_BYTES = 512 * 2**10
+
+
+@dataclass(frozen=True)
+class _Kernel:
+    """The successor structure of a world, arranged for a fast exact Bellman backup.
+
+    Everything is derived from the state graph. For each action ``a`` the most common
+    successor offset ``o_a`` (``T(s, a) = s + o_a``) is found; a *regular* cell follows the
+    offset of every action, so its backup is eight in-place maxima over shifted contiguous
+    slices. The remaining *irregular* cells (at the border, where off-grid moves stay put) are
+    backed up by gathering their distinct successors, read from the graph's out-edges.
+    """
+
+    succ: IntArray  # (S, 8) successor table
+    offsets: tuple[tuple[int, int, int], ...]  # (o_a, lo_a, hi_a) for each action
+    irregular: IntArray  # (I,) irregular cells
+    irregular_succ: tuple[IntArray, ...]  # distinct successors of the irregular cells, by column
+
+
+def _kernel(world: Gridworld) -> _Kernel:
+    cached = world._cache.get("kernel")
+    if isinstance(cached, _Kernel):
+        return cached
+    succ = world.successor_table()
+    n_states = succ.shape[0]
+    n_cols = world.shape[1]
+    index = np.arange(n_states)
+    regular = np.ones(n_states, dtype=bool)
+    offsets = []
+    for a in range(succ.shape[1]):
+        delta = succ[:, a] - index
+        values, counts = np.unique(delta, return_counts=True)
+        o = int(values[np.argmax(counts)])
+        regular &= delta == o
+        offsets.append((o, max(0, -o), min(n_states, n_states - o)))
+    irregular = np.flatnonzero(~regular)
+    distinct = [
+        [tr * n_cols + tc for _, (tr, tc) in world.graph.out_edges(divmod(int(s), n_cols))]
+        for s in irregular
+    ]
+    width = max((len(d) for d in distinct), default=0)
+    table = np.array([d + [d[0]] * (width - len(d)) for d in distinct], dtype=np.intp)
+    columns = tuple(np.ascontiguousarray(table[:, j]) for j in range(width))
+    kernel = _Kernel(succ, tuple(offsets), irregular, columns)
+    world._cache["kernel"] = kernel
+    return kernel
+
+
+def _backup(kernel: _Kernel, entry: FloatArray, out: FloatArray) -> None:
+    """``out[s] = max_a entry[T(s, a)]`` for every state (exact: a max of the same values)."""
+    (o0, lo0, hi0), *rest = kernel.offsets
+    out[:lo0] = 0.0  # cells outside the first slice are irregular and overwritten below
+    out[hi0:] = 0.0
+    out[lo0:hi0] = entry[lo0 + o0 : hi0 + o0]
+    for o, lo, hi in rest:
+        view = out[lo:hi]
+        np.maximum(view, entry[lo + o : hi + o], out=view)
+    if kernel.irregular.size:
+        first, *others = kernel.irregular_succ
+        acc = entry[first]
+        for col in others:
+            np.maximum(acc, entry[col], out=acc)
+        out[kernel.irregular] = acc
+
+
+def _solve_chunk(
+    world: Gridworld, thetas: FloatArray, workspace: FloatArray | None = None
+) -> tuple[IntArray, IntArray, FloatArray]:
+    """Solve the DP for a chunk of ``(m, 3)`` parameters and roll out from the start.
+
+    ``workspace``, when given, is a flat float buffer of at least ``(horizon + 1) · S · m``
+    elements reused across chunks (fresh memory costs page faults).
+
+    Returns:
+        ``(states, lengths, values)``: ``(m, horizon + 1)`` state indices of the rollouts
+        (padded with the final state), ``(m,)`` numbers of moves and ``(m,)`` optimal values
+        ``V_horizon(start)``.
+    """
+    kernel = _kernel(world)
+    succ = kernel.succ
+    n_states, horizon = world.n_states, world.horizon
+    goal = world.state_index(world.goal)
+    m = thetas.shape[0]
+    # Rewards of entering each state, (S, m): states on the first axis make every shifted
+    # slice a contiguous block.
+    reward = linear_rewards(thetas, world.features.reshape(n_states, 3)).T.copy()
+    # entry[k][s'] = θ·φ(s') + (0 if s' is the goal else V_k(s')), for k = 0 .. horizon − 1.
+    size = (horizon + 1) * n_states * m
+    if workspace is None or workspace.size < size:
+        workspace = np.empty(size, dtype=np.float64)
+    entry = workspace[: horizon * n_states * m].reshape(horizon, n_states, m)
+    value = workspace[horizon * n_states * m : size].reshape(n_states, m)
+    entry[0] = reward
+    for k in range(1, horizon + 1):
+        _backup(kernel, entry[k - 1], value)  # V_k
+        if k < horizon:
+            np.add(reward, value, out=entry[k])
+            entry[k, goal] = reward[goal]
+    start = world.state_index(world.start)
+    values = value[start].copy()
+
+    rows = np.arange(m)
+    states = np.empty((m, horizon + 1), dtype=np.intp)
+    states[:, 0] = start
+    current = np.full(m, start, dtype=np.intp)
+    lengths = np.full(m, horizon, dtype=np.intp)
+    done = np.zeros(m, dtype=bool)
+    for t in range(1, horizon + 1):
+        nxt = succ[current]  # (m, 8)
+        q = entry[horizon - t][nxt, rows[:, None]]  # (m, 8)
+        best = q.max(axis=1)
+        action = np.argmax(q >= (best - ARGMAX_TOL)[:, None], axis=1)
+        moved = nxt[rows, action]
+        current = np.where(done, current, moved)
+        states[:, t] = current
+        arrived = ~done & (current == goal)
+        lengths[arrived] = t
+        done |= arrived
+        if done.all():
+            states[:, t + 1 :] = current[:, None]
+            break
+    return states, lengths, values
+
+
+def _workspace(world: Gridworld, chunk: int) -> FloatArray:
+    return np.empty((world.horizon + 1) * world.n_states * max(chunk, 1), dtype=np.float64)
+
+
+def _build(world: Gridworld, states: Sequence[int]) -> Trajectory:
+    """Make the trajectory visiting the flat ``states`` (start first)."""
+    n_cols = world.shape[1]
+    succ = world.successor_table()
+    feats = world.features.reshape(-1, 3)
+    acc = np.zeros(3, dtype=np.float64)
+    actions = []
+    for prev, s in itertools.pairwise(states):
+        actions.append(int(np.flatnonzero(succ[prev] == s)[0]))
+        acc = acc + feats[s]  # fixed sequential order: the same cells give the same bits
+    cells = tuple((int(s) // n_cols, int(s) % n_cols) for s in states)
+    return Trajectory(cells, tuple(actions), acc, states[-1] == world.state_index(world.goal))
+
+
+def optimal_trajectories(
+    world: Gridworld, thetas: npt.ArrayLike, *, chunk_size: int | None = None
+) -> list[Trajectory]:
+    r"""The optimal trajectory of each parameter vector, by one batched exact DP.
+
+    Args:
+        world: The gridworld.
+        thetas: Parameters, shape ``(M, 3)`` in the order ``(w_lava, w_goal, w_alive)``.
+        chunk_size: Parameters solved together; ``None`` picks one that keeps the value tables
+            near :data:`DEFAULT_CHUNK_BYTES`. It changes memory and speed, never the result.
+
+    Returns:
+        ``M`` trajectories, in the order of ``thetas``. Parameters with the same optimal
+        trajectory share one :class:`Trajectory` object.
+
+    Raises:
+        InvalidTypeError: For a world that is not a :class:`Gridworld` or a bad ``chunk_size``.
+        InvalidArgumentError: For parameters that are not a finite ``(M, 3)`` array.
+
+    Example:
+        >>> world = Gridworld(np.zeros((3, 3)), horizon=5)
+        >>> a, b = optimal_trajectories(world, [[0.0, 2.0, -1.0], [0.0, 0.0, 1.0]])
+        >>> a.cells, a.ends_at_goal
+        (((0, 0), (1, 1), (2, 2)), True)
+        >>> b.length, b.ends_at_goal
+        (5, False)
+
+    Notes:
+        Time ``O(M · horizon · S · 8)`` for ``S = H·W`` cells, vectorised over parameters
+        and cells; memory ``O(chunk · horizon · S)``. Ties between actions are broken by
+        taking the first action whose value is within ``1e-9`` of the best (SPEC §3).
+    """
+    w = _check_world(world)
+    t = _thetas(thetas, "thetas")
+    chunk = _chunk_rows(w, chunk_size)
+    cache: dict[bytes, Trajectory] = {}
+    out: list[Trajectory] = []
+    workspace = _workspace(w, min(chunk, t.shape[0]))
+    for lo in range(0, t.shape[0], chunk):
+        states, lengths, _ = _solve_chunk(w, t[lo : lo + chunk], workspace)
+        for row, length in zip(states, lengths, strict=True):
+            path = row[: length + 1]
+            key = path.tobytes()
+            traj = cache.get(key)
+            if traj is None:
+                traj = cache[key] = _build(w, path.tolist())
+            out.append(traj)
+    return out
+
+
+def optimal_trajectory(world: Gridworld, theta: npt.ArrayLike) -> Trajectory:
+    """The optimal trajectory for parameters ``theta`` (shape ``(3,)``), SPEC §3.
+
+    Exactly ``optimal_trajectories(world, [theta])[0]``.
+
+    Raises:
+        InvalidTypeError: For a world that is not a :class:`Gridworld`.
+        InvalidArgumentError: For parameters that are not a finite ``(3,)`` vector.
+
+    Example:
+        >>> world = Gridworld(np.zeros((2, 2)), horizon=3)
+        >>> optimal_trajectory(world, [0.0, 1.0, -1.0]).cells
+        ((0, 0), (1, 1))
+    """
+    return optimal_trajectories(world, _thetas(theta, "theta", single=True))[0]
+
+
+def optimal_values(
+    world: Gridworld, thetas: npt.ArrayLike, *, chunk_size: int | None = None
+) -> FloatArray:
+    """The optimal value ``V_horizon(start)`` of each parameter vector.
+
+    It equals the return of the optimal trajectory up to floating-point rounding (the DP sums
+    rewards backwards, a trajectory's return sums features forwards).
+
+    Args:
+        world: The gridworld.
+        thetas: Parameters, shape ``(M, 3)``.
+        chunk_size: As in :func:`optimal_trajectories`.
+
+    Returns:
+        Values, shape ``(M,)``.
+
+    Raises:
+        InvalidTypeError: For a world that is not a :class:`Gridworld` or a bad ``chunk_size``.
+        InvalidArgumentError: For parameters that are not a finite ``(M, 3)`` array.
+
+    Example:
+        >>> world = Gridworld(np.zeros((2, 2)), horizon=3)
+        >>> optimal_values(world, [[0.0, 1.0, -1.0], [0.0, 1.0, 1.0]]).tolist()
+        [0.0, 4.0]
+    """
+    w = _check_world(world)
+    t = _thetas(thetas, "thetas")
+    chunk = _chunk_rows(w, chunk_size)
+    workspace = _workspace(w, min(chunk, t.shape[0]))
+    parts = [
+        _solve_chunk(w, t[lo : lo + chunk], workspace)[2] for lo in range(0, t.shape[0], chunk)
+    ]
+    return np.concatenate(parts) if parts else np.zeros(0, dtype=np.float64)
+
+
+def rollout(world: Gridworld, actions: Iterable[int | str]) -> Trajectory:
+    """The trajectory produced by playing ``actions`` from the start.
+
+    The sequence must form a complete episode (SPEC §3): it stops exactly when the goal is
+    entered, and otherwise has exactly ``horizon`` moves.
+
+    Args:
+        world: The gridworld.
+        actions: Action indices ``0..7`` or names (``"N"``, ``"NE"``, …).
+
+    Returns:
+        The :class:`Trajectory`.
+
+    Raises:
+        InvalidArgumentError: For an unknown action, actions after the goal is reached, more
+            than ``horizon`` actions, or fewer than ``horizon`` without reaching the goal.
+
+    Example:
+        >>> world = Gridworld(np.zeros((2, 2)), horizon=3)
+        >>> rollout(world, ["SE"]).cells
+        ((0, 0), (1, 1))
+    """
+    w = _check_world(world)
+    succ = w.successor_table()
+    goal = w.state_index(w.goal)
+    states = [w.state_index(w.start)]
+    acts = [_action_index(a) for a in actions]
+    for i, a in enumerate(acts):
+        if states[-1] == goal and len(states) > 1:
+            raise InvalidArgumentError(
+                f"actions continue after the goal was entered at move {i}; an episode ends there"
+            )
+        if i >= w.horizon:
+            raise InvalidArgumentError(
+                f"got {len(acts)} actions, more than the horizon of {w.horizon} moves"
+            )
+        states.append(int(succ[states[-1], a]))
+    if states[-1] != goal and len(acts) != w.horizon:
+        raise InvalidArgumentError(
+            f"an episode that does not reach the goal has exactly horizon = {w.horizon} moves; "
+            f"got {len(acts)} actions ending at {w.cell(states[-1])}"
+        )
+    return _build(w, states)
+
+
+def master_choice_set(
+    world: Gridworld, prior: Prior, *, chunk_size: int | None = None
+) -> list[Trajectory]:
+    """The master choice set ``C_M(x)``: every trajectory optimal for some prior parameter.
+
+    The optimal trajectories of the prior's parameters, in prior order, de-duplicated by feature
+    count: a trajectory whose features are within :data:`MASTER_SET_TOL` (largest componentwise
+    difference) of an element already kept is the same choice and is dropped; the first is kept
+    (SPEC §3).
+
+    Args:
+        world: The gridworld.
+        prior: The prior; its parameters must have dimension 3.
+        chunk_size: As in :func:`optimal_trajectories`.
+
+    Returns:
+        The master set, a list of distinct trajectories in prior order.
+
+    Raises:
+        InvalidTypeError: For a world that is not a :class:`Gridworld` or a prior that is
+            not a :class:`~csmisspec_theory.inference.Prior`.
+        InvalidArgumentError: For a prior whose dimension is not 3.
+
+    Example:
+        >>> from csmisspec_theory.inference import circle_prior
+        >>> world = Gridworld(np.zeros((3, 3)), horizon=4)
+        >>> [(t.length, t.ends_at_goal) for t in master_choice_set(world, circle_prior(8))]
+        [(4, True), (2, True)]
+    """
+    w = _check_world(world)
+    if not isinstance(prior, Prior):
+        raise InvalidTypeError(f"prior must be a Prior, got {type(prior).__name__}")
+    if prior.dim != 3:
+        raise InvalidArgumentError(
+            f"prior parameters must have dimension 3 (w_lava, w_goal, w_alive), got {prior.dim}"
+        )
+    kept: list[Trajectory] = []
+    kept_feats = np.empty((0, 3), dtype=np.float64)
+    for traj in optimal_trajectories(w, prior.thetas, chunk_size=chunk_size):
+        if kept_feats.shape[0] and bool(
+            (np.abs(kept_feats - traj.features).max(axis=1) <= MASTER_SET_TOL).any()
+        ):
+            continue
+        kept.append(traj)
+        kept_feats = np.vstack([kept_feats, traj.features])
+    return kept
