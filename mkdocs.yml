@@ -95,9 +95,12 @@ exclude_docs: |
   hooks/
   examples/
   reproduction/generated/*.md
+  tutorial/generated/*.md
+  tutorial/generated/*.txt
   assets/vendor/README.md
 
 not_in_nav: |
+  tutorial/generated/
   reproduction/generated/
 
 validation:

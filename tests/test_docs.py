@@ -73,11 +73,10 @@ def test_every_public_name_is_in_the_reference() -> None:
 
 def test_every_snippet_exists() -> None:
     pages = [p for p in DOCS.rglob("*.md") if "generated" not in p.parts]
-    generated = "docs/reproduction/generated/"
     for page in pages:
         for target in re.findall(
             r'^\s*--8<-- "([^"]+)"', page.read_text(encoding="utf-8"), flags=re.M
         ):
-            if target.startswith(generated):
+            if "/generated/" in target:
                 continue  # written at build time by docs/hooks/reproduction.py
             assert (ROOT / target).is_file(), f"{page.relative_to(ROOT)} includes {target}"

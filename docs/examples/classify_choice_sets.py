@@ -4,6 +4,7 @@ import numpy as np
 
 import csmisspec_theory as cs
 
+# --8<-- [start:classify]
 # 1. Choices are any hashable values; a reward is a mapping (or a callable).
 #    Here: routes a delivery robot could be shown, scored by the human's true reward.
 reward = {"highway": 5.0, "backroad": 3.0, "toll": 4.0, "detour": 1.0}
@@ -14,6 +15,9 @@ human = ["highway", "backroad", "detour"]
 c = cs.classify(robot, human, reward)
 print(c.code, c.relation, c.optimum, c.human_choice)  # A2 SUPERSET BOTH highway
 
+# --8<-- [end:classify]
+
+# --8<-- [start:table]
 # 2. Every cell of the paper's Table 1, with one tuple each.
 examples = {
     "A1": (["highway", "backroad"], ["highway", "backroad", "detour"]),
@@ -31,6 +35,9 @@ for expected, (r, h) in examples.items():
 print(cs.classify(robot, robot, reward).code)  # EXACT
 print(cs.classify(["backroad"], ["highway", "backroad"], reward).code)  # DETECTABLE
 
+# --8<-- [end:table]
+
+# --8<-- [start:infer]
 # 3. Infer a reward from one choice (Boltzmann-rational, RRiC). Give each choice features
 #    (time saved, cost saved); the reward is linear, theta . phi.
 phi = {
@@ -50,6 +57,9 @@ for name, choice_set in (("B_H, from C_H", human), ("B_R, from C_R", robot)):
     belief = cs.posterior(feats, chosen=choice_set.index(choice), prior=prior, beta=2.0)
     print(f"{name}: entropy {belief.entropy():.3f} nats, mean theta {belief.mean().round(3)}")
 
+# --8<-- [end:infer]
+
+# --8<-- [start:measures]
 # 4. The paper's two measures for this tuple.
 b_h = cs.posterior([phi[x] for x in human], human.index(choice), prior, beta=2.0)
 b_r = cs.posterior([phi[x] for x in robot], robot.index(choice), prior, beta=2.0)
@@ -57,3 +67,4 @@ options = list(phi.values())  # the robot acts by picking any route
 theta_true = np.array([np.cos(0.3), np.sin(0.3)])
 print("entropy change", round(cs.entropy_change(b_h, b_r), 4))
 print("regret", round(cs.regret(b_h, b_r, theta_true, cs.choice_planner(options)), 4))
+# --8<-- [end:measures]

@@ -52,14 +52,16 @@ def run_world(job):
     # The robot plans with each belief's mean parameters: one batched DP for all of them.
     plans_h = cs.optimal_trajectories(world, b_h.means())
     plans_r = cs.optimal_trajectories(world, b_r.means())
-    for row, dh, ph, pr in zip(rows, b_h.entropies() - b_r.entropies(), plans_h, plans_r,
-                               strict=True):
+    for row, dh, ph, pr in zip(
+        rows, b_h.entropies() - b_r.entropies(), plans_h, plans_r, strict=True
+    ):
         row["entropy_change"] = float(dh)
         row["regret"] = ph.return_under(THETA_STAR) - pr.return_under(THETA_STAR)
     return rows
 
 
 def main(n_per_world=2000, workers=2):
+    """Run the four worlds in parallel, write the table and print a summary per class."""
     jobs = [(x, n_per_world, 1000 + x) for x in range(4)]
     with ProcessPoolExecutor(max_workers=workers) as pool:
         rows = [row for part in pool.map(run_world, jobs) for row in part]
@@ -67,7 +69,9 @@ def main(n_per_world=2000, workers=2):
         writer = csv.DictWriter(f, fieldnames=["world", "code", "entropy_change", "regret"])
         writer.writeheader()
         writer.writerows(rows)
-    print(f"{len(rows)} misspecified tuples:", dict(sorted(Counter(r["code"] for r in rows).items())))
+    print(
+        f"{len(rows)} misspecified tuples:", dict(sorted(Counter(r["code"] for r in rows).items()))
+    )
     for code in ("A1", "A2", "A3", "B2", "B3"):
         reg = np.array([r["regret"] for r in rows if r["code"] == code])
         if reg.size:

@@ -24,9 +24,11 @@ def my_learner(features, chosen, thetas, beta=1.0):
 #    (ours, or yours) independently.
 @given(choice_set_pairs("B3", distinct_rewards=True))
 def test_b3_human_choice_is_not_the_optimum(pair):
+    """In B3 the optimum is in C_R only, so the optimal human cannot pick it."""
     c = cs.classify(pair.robot, pair.human, pair.reward)
     assert str(c.code) == "B3"
-    assert c.best in pair.robot and c.best not in pair.human
+    assert c.best in pair.robot
+    assert c.best not in pair.human
     assert pair.reward[c.human_choice] < pair.reward[c.best]
 
 
@@ -38,6 +40,7 @@ def test_b3_human_choice_is_not_the_optimum(pair):
     st.data(),
 )
 def test_my_learner_matches_rric(features, prior, data):
+    """Your learner agrees with the package's posterior (paper, Eq. 2)."""
     chosen = data.draw(st.integers(0, features.shape[0] - 1), label="chosen")
     mine = my_learner(features, chosen, prior.thetas)
     ours = cs.posterior(features, chosen, prior).probs
@@ -48,12 +51,16 @@ def test_my_learner_matches_rric(features, prior, data):
 #    expected value exactly zero under the symmetric distribution on the two.
 @given(choice_set_pairs("A1", distinct_rewards=True))
 def test_entropy_change_vanishes_over_a1_and_its_swap(pair):
+    """Theorem 1 for entropy change on {A1 tuple, its A2 swap}."""
     features = {c: [float(pair.reward[c]), 1.0] for c in pair.master}  # (value, alive)
     prior = cs.Prior([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0]])
     c_h = cs.classify(pair.robot, pair.human, pair.reward).human_choice
 
     def delta_h(robot, human):
-        b = [cs.posterior([features[x] for x in s], list(s).index(c_h), prior) for s in (human, robot)]
+        b = [
+            cs.posterior([features[x] for x in s], list(s).index(c_h), prior)
+            for s in (human, robot)
+        ]
         return cs.entropy_change(b[0], b[1])
 
     d = cs.SymmetricDistribution.closure([(pair.robot, pair.human)])

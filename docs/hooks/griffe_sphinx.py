@@ -1,4 +1,4 @@
-"""A griffe extension: render the package's Sphinx-flavoured docstrings as Markdown.
+r"""A griffe extension: render the package's Sphinx-flavoured docstrings as Markdown.
 
 The docstrings are Google style, with a few reST habits that mkdocstrings would otherwise print
 literally. Before griffe parses a docstring this rewrites:
@@ -7,7 +7,7 @@ literally. Before griffe parses a docstring this rewrites:
   and would render the singular as an admonition, turning ``>>>`` lines into quotes);
 * cross-reference roles ``:func:`~pkg.name```, ``:class:``, ``:meth:``, ``:attr:``,
   ``:data:``, ``:mod:``, ``:exc:`` to inline code `` `name` ``;
-* ``:math:`x``` to ``\\(x\\)`` and an indented ``.. math::`` block to ``\\[ … \\]``, which
+* ``:math:`x``` to ``\(x\)`` and an indented ``.. math::`` block to ``\[ … \]``, which
   pymdownx.arithmatex and the vendored KaTeX render.
 
 Configured in ``mkdocs.yml`` (``handlers.python.options.extensions``).

@@ -35,6 +35,12 @@ REQUIRED = ("summary.md", "claims.md")
 _PROOF = re.compile(r"^<!-- proof: (?P<name>[A-Za-z0-9_]+) -->$", re.MULTILINE)
 
 
+def _write(path: Path, text: str) -> None:
+    """Write only when the text changes, so ``mkdocs serve`` does not rebuild in a loop."""
+    if not path.is_file() or path.read_text(encoding="utf-8") != text:
+        path.write_text(text, encoding="utf-8")
+
+
 def _has_reproduce() -> bool:
     probe = subprocess.run(
         [sys.executable, "-m", "csmisspec_theory.cli", "reproduce", "--help"],
@@ -94,21 +100,58 @@ def _write_figures_index(out: Path) -> None:
             "</figure>",
             "",
         ]
-    index.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    _write(index, "\n".join(lines) + "\n")
+
+
+TUTORIAL_GENERATED = ROOT / "docs" / "tutorial" / "generated"
+
+
+def run_tutorial_example(out: Path = TUTORIAL_GENERATED) -> None:
+    """Run ``docs/examples/gridworld_tuple.py`` in ``out``: its printout and its figure.
+
+    Writes ``gridworld_tuple.txt`` (what it printed) and ``gridworld_tuple.md`` (the figure,
+    or a notice when the example cannot run yet because the package lacks a name it uses).
+    """
+    out.mkdir(parents=True, exist_ok=True)
+    script = ROOT / "docs" / "examples" / "gridworld_tuple.py"
+    env = dict(os.environ, MPLBACKEND="Agg")
+    done = subprocess.run(
+        [sys.executable, str(script)], cwd=out, capture_output=True, text=True, check=False, env=env
+    )
+    figure = out / "gridworld_tuple.png"
+    if done.returncode == 0 and figure.is_file():
+        _write(out / "gridworld_tuple.txt", done.stdout)
+        _write(
+            out / "gridworld_tuple.md",
+            "<figure markdown>\n"
+            "  ![The B3 tuple and its two beliefs](generated/gridworld_tuple.png)\n"
+            "  <figcaption>Left: the world, the human's choice and the two other trajectories. "
+            "Right: the correct belief B_H and the misspecified belief B_R over the prior "
+            "circle (probability drawn as height above the circle).</figcaption>\n"
+            "</figure>\n",
+        )
+        return
+    if "AttributeError" not in done.stderr:
+        raise PluginError(f"docs/examples/gridworld_tuple.py failed:\n{done.stderr[-4000:]}")
+    log.info("docs/examples/gridworld_tuple.py cannot run yet: %s", done.stderr.strip()[-300:])
+    _write(out / "gridworld_tuple.txt", "(not run in this build)\n")
+    _write(
+        out / "gridworld_tuple.md",
+        '!!! warning "Not generated in this build"\n\n'
+        "    The installed package does not export every gridworld name this example uses yet,\n"
+        "    so its figure could not be drawn.\n",
+    )
 
 
 def on_pre_build(config: Any) -> None:
-    """Make sure the generated reproduction files exist before MkDocs collects the files."""
-    if not all((GENERATED / name).is_file() for name in REQUIRED):
-        if not generate():
-            log.info("no `csmisspec reproduce` command: writing notices into %s", GENERATED)
-            GENERATED.mkdir(parents=True, exist_ok=True)
-            (GENERATED / "summary.md").write_text(
-                _NOTICE.format(what="summary tables"), encoding="utf-8"
-            )
-            (GENERATED / "claims.md").write_text(
-                _NOTICE.format(what="claim checks"), encoding="utf-8"
-            )
+    """Make sure the generated files exist before MkDocs collects the files."""
+    if not (TUTORIAL_GENERATED / "gridworld_tuple.png").is_file():
+        run_tutorial_example()
+    if not all((GENERATED / name).is_file() for name in REQUIRED) and not generate():
+        log.info("no `csmisspec reproduce` command: writing notices into %s", GENERATED)
+        GENERATED.mkdir(parents=True, exist_ok=True)
+        _write(GENERATED / "summary.md", _NOTICE.format(what="summary tables"))
+        _write(GENERATED / "claims.md", _NOTICE.format(what="claim checks"))
     _write_figures_index(GENERATED)
 
 
@@ -117,8 +160,7 @@ def _proof_block(match: re.Match[str]) -> str:
     path = PROOFS / f"{name}.md"
     script = PROOFS / f"{name}.py"
     checked = (
-        f"machine-checked by `proofs/{name}.py` (collected by `pytest`, run by "
-        "`csmisspec verify`)"
+        f"machine-checked by `proofs/{name}.py` (collected by `pytest`, run by `csmisspec verify`)"
         if script.is_file()
         else f"the machine check belongs in `proofs/{name}.py`"
     )
