@@ -7,6 +7,8 @@ separate modules, imported only when used.
 
 from __future__ import annotations
 
+__version__ = "0.1.0"
+
 from csmisspec_theory.choices import (
     PAPER_CLASSES,
     Classification,
@@ -27,6 +29,26 @@ from csmisspec_theory.errors import (
     MissingRewardError,
     UndefinedMeasureError,
 )
+from csmisspec_theory.gridworld import (
+    ACTION_NAMES,
+    ACTIONS,
+    FEATURE_NAMES,
+    Gridworld,
+    PairEvaluation,
+    Trajectory,
+    evaluate_pair,
+    evaluate_pairs,
+    generate_lava,
+    goal_bias_gridworld,
+    load_lava,
+    master_choice_set,
+    optimal_trajectories,
+    optimal_trajectory,
+    optimal_values,
+    paper_gridworlds,
+    rollout,
+    save_lava,
+)
 from csmisspec_theory.inference import (
     ARGMAX_TOL,
     Belief,
@@ -45,17 +67,27 @@ from csmisspec_theory.measures import (
     regret,
     true_return,
 )
+from csmisspec_theory.reproduce import ReproductionConfig, ReproductionResult, reproduce
+from csmisspec_theory.sampling import (
+    classify_masks,
+    enumerate_pairs,
+    sample_class_tuples,
+    sample_tuples,
+    swap,
+)
 from csmisspec_theory.symmetry import SymmetricDistribution, symmetrized
 
-__version__ = "0.1.0"
-
 __all__ = [
+    "ACTIONS",
+    "ACTION_NAMES",
     "ARGMAX_TOL",
+    "FEATURE_NAMES",
     "PAPER_CLASSES",
     "Belief",
     "BeliefBatch",
     "Classification",
     "CsMisspecError",
+    "Gridworld",
     "ImpossibleObservationError",
     "ImpossibleRequestError",
     "InvalidArgumentError",
@@ -63,24 +95,46 @@ __all__ = [
     "Location",
     "MissingRewardError",
     "MisspecificationClass",
+    "PairEvaluation",
     "Prior",
     "Relation",
+    "ReproductionConfig",
+    "ReproductionResult",
     "SymmetricDistribution",
+    "Trajectory",
     "UndefinedMeasureError",
     "__version__",
     "as_choice_set",
     "choice_planner",
     "circle_prior",
     "classify",
+    "classify_masks",
     "default_theta_star",
     "default_theta_star_index",
     "entropy_change",
+    "enumerate_pairs",
+    "evaluate_pair",
+    "evaluate_pairs",
+    "generate_lava",
+    "goal_bias_gridworld",
     "linear_rewards",
+    "load_lava",
+    "master_choice_set",
     "optimal_choice",
+    "optimal_trajectories",
+    "optimal_trajectory",
+    "optimal_values",
+    "paper_gridworlds",
     "posterior",
     "posterior_batch",
     "regret",
     "relation",
+    "reproduce",
+    "rollout",
+    "sample_class_tuples",
+    "sample_tuples",
+    "save_lava",
+    "swap",
     "symmetrized",
     "true_return",
 ]

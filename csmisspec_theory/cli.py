@@ -83,5 +83,139 @@ def demo() -> None:
     )
 
 
+@main.command()
+@click.option(
+    "--out",
+    "out",
+    type=click.Path(file_okay=False),
+    default="results",
+    show_default=True,
+    help="Output folder (created; files of the same names are replaced).",
+)
+@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
+@click.option(
+    "--tuples-per-class",
+    type=click.IntRange(min=1),
+    default=6,
+    show_default=True,
+    help="Tuples of each class per world in the paper run (the paper: 6).",
+)
+@click.option(
+    "--samples",
+    type=click.IntRange(min=0),
+    default=1000,
+    show_default=True,
+    help="Tuples of each class in the large run that decides C4-C6 (0: skip).",
+)
+@click.option("--beta", type=float, default=1.0, show_default=True, help="Rationality β.")
+@click.option(
+    "--k",
+    "k",
+    type=click.IntRange(min=2),
+    default=72,
+    show_default=True,
+    help="Points of the prior circle.",
+)
+@click.option(
+    "--a2-mode",
+    type=click.Choice(["mirror", "independent"]),
+    default="mirror",
+    show_default=True,
+    help="A2 tuples as swaps of A1 (the paper) or drawn apart.",
+)
+@click.option(
+    "--a3-mode",
+    type=click.Choice(["symmetric", "independent"]),
+    default="symmetric",
+    show_default=True,
+    help="A3 tuples in swap-closed halves (claim C9) or not.",
+)
+@click.option(
+    "--exact-n",
+    type=click.IntRange(0, 12),
+    default=8,
+    show_default=True,
+    help="Master elements enumerated exhaustively per world (0: skip).",
+)
+@click.option("--no-figures", is_flag=True, help="Skip the figures.")
+@click.option("--smoke", is_flag=True, help="A seconds-long run that exercises every output.")
+@_user_errors
+def reproduce(
+    out: str,
+    seed: int,
+    tuples_per_class: int,
+    samples: int,
+    beta: float,
+    k: int,
+    a2_mode: str,
+    a3_mode: str,
+    exact_n: int,
+    no_figures: bool,
+    smoke: bool,
+) -> None:
+    """Reproduce every table, figure and claim of the paper into OUT (open summary.md first)."""
+    from rich.console import Console
+
+    from csmisspec_theory.reproduce import ReproductionConfig
+    from csmisspec_theory.reproduce import reproduce as run
+
+    if smoke:
+        config = ReproductionConfig.smoke(seed)
+    else:
+        config = ReproductionConfig(
+            seed=seed,
+            k=k,
+            beta=beta,
+            tuples_per_class=tuples_per_class,
+            samples=samples,
+            a2_mode=a2_mode,  # type: ignore[arg-type]
+            a3_mode=a3_mode,  # type: ignore[arg-type]
+            exact_n=exact_n,
+            figures=not no_figures,
+        )
+    console = Console(stderr=True)
+    result = run(config, out, progress=console.is_terminal)
+    held = [cid for cid, c in result.claims.items() if c["holds"] is True]
+    failed = [cid for cid, c in result.claims.items() if c["holds"] is False]
+    undecided = [cid for cid, c in result.claims.items() if c["holds"] is None]
+    click.echo(f"Wrote {len(result.files)} files to {out} in {result.timings['total']:.1f} s.")
+    click.echo(f"Claims that hold: {', '.join(held) or 'none'}")
+    if failed:
+        click.echo(f"Claims that do not hold here: {', '.join(failed)} (see claims.md)")
+    if undecided:
+        click.echo(f"Undecided: {', '.join(undecided)}")
+    click.echo(f"Open {out}/summary.md first.")
+
+
+@main.command()
+@_user_errors
+def verify() -> None:
+    """Run every machine-checked proof in proofs/ and print a summary table."""
+    from rich.console import Console
+    from rich.table import Table
+
+    import importlib
+
+    # proofs/ ships as csmisspec_theory.proofs (pyproject maps the folder), outside the
+    # package's source tree, hence the dynamic import.
+    proofs = importlib.import_module("csmisspec_theory.proofs")
+    checks = proofs.run_all()
+    table = Table(title="Machine-checked results (proofs/)")
+    table.add_column("result")
+    table.add_column("method")
+    table.add_column("status")
+    for c in checks:
+        table.add_row(
+            c.name, c.method, "[green]proved[/green]" if c.passed else "[red]FAILED[/red]"
+        )
+    Console().print(table)
+    bad = [c for c in checks if not c.passed]
+    if bad:
+        raise click.ClickException(
+            f"{len(bad)} of {len(checks)} checks failed: " + "; ".join(c.name for c in bad)
+        )
+    click.echo(f"All {len(checks)} checks passed.")
+
+
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())

@@ -1,0 +1,401 @@
+r"""Experiments of the paper over gridworlds: randomised classes, goal bias, exact enumeration.
+
+The functions here are the engine behind ``csmisspec reproduce`` and the scripts in
+``experiments/``. They evaluate many tuples ``⟨C_R, C_H⟩`` of one world at once:
+
+1. the master set ``C_M(x)`` and its feature matrix ``F`` ``(n, 3)``;
+2. the optimal human's choice of every tuple (:func:`~csmisspec_theory.sampling.classify_masks`,
+   ``tol = 1e-9``);
+3. both beliefs of every tuple in two batched posterior calls over ``F``;
+4. one batched DP over the distinct mean parameters, and the true return of each plan.
+
+Posteriors and plans depend only on (set, chosen element), so a tuple and its swap are computed
+by exactly the same arithmetic and their regrets and entropy changes negate each other to the
+last bit (the anti-symmetry behind Theorem 1).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.choices import PAPER_CLASSES, MisspecificationClass
+from csmisspec_theory.errors import InvalidArgumentError
+from csmisspec_theory.gridworld import Gridworld, Trajectory, master_choice_set
+from csmisspec_theory.gridworld import optimal_trajectories as _plans
+from csmisspec_theory.inference import Prior, linear_rewards, posterior_batch
+from csmisspec_theory.sampling import (
+    IndexPair,
+    classify_masks,
+    enumerate_pairs,
+    sample_class_tuples,
+)
+
+__all__ = [
+    "ExactSummary",
+    "TupleResults",
+    "WorldSetup",
+    "evaluate_index_pairs",
+    "exact_enumeration",
+    "goal_bias_tuple",
+    "run_randomized",
+    "setup_world",
+]
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+M = MisspecificationClass
+
+
+@dataclass(frozen=True, eq=False)
+class WorldSetup:
+    """A world with its master set under a prior and true parameters.
+
+    Attributes:
+        name: A label for tables (``"world 0"`` …).
+        world: The gridworld.
+        master: The master choice set ``C_M``, in prior order.
+        features: Feature matrix of the master set, ``(n, 3)``.
+        values: True returns ``θ*·φ`` of the master set, ``(n,)``.
+        theta_star: The true parameters, ``(3,)``.
+    """
+
+    name: str
+    world: Gridworld
+    master: list[Trajectory]
+    features: FloatArray
+    values: FloatArray
+    theta_star: FloatArray
+
+
+def setup_world(name: str, world: Gridworld, prior: Prior, theta_star: npt.ArrayLike) -> WorldSetup:
+    """Compute the master set of ``world`` and the true return of each of its elements."""
+    master = master_choice_set(world, prior)
+    feats = np.stack([t.features for t in master])
+    ts = np.asarray(theta_star, dtype=np.float64)
+    values = linear_rewards(ts[None, :], feats)[0]
+    return WorldSetup(name, world, master, feats, values, ts)
+
+
+@dataclass(frozen=True, eq=False)
+class TupleResults:
+    """Evaluation of many tuples of one world (arrays aligned on the tuples).
+
+    Attributes:
+        codes: Class of each tuple, ``(P,)`` strings.
+        human_choice: Index of ``c_H`` in the master set, ``(P,)``.
+        robot, human: Membership masks, ``(P, n)``.
+        entropy_h, entropy_r: ``H(B_H)`` and ``H(B_R)`` in nats.
+        entropy_change: ``ΔH = H(B_H) − H(B_R)``.
+        mean_h, mean_r: Mean parameters of the beliefs, ``(P, 3)``.
+        return_h, return_r: True returns of the plans for ``θ̄_H`` and ``θ̄_R``.
+        regret: ``return_h − return_r``.
+        probs_h, probs_r: The beliefs, ``(P, K)``.
+    """
+
+    codes: npt.NDArray[np.str_]
+    human_choice: npt.NDArray[np.intp]
+    robot: BoolArray
+    human: BoolArray
+    entropy_h: FloatArray
+    entropy_r: FloatArray
+    entropy_change: FloatArray
+    mean_h: FloatArray
+    mean_r: FloatArray
+    return_h: FloatArray
+    return_r: FloatArray
+    regret: FloatArray
+    probs_h: FloatArray = field(repr=False)
+    probs_r: FloatArray = field(repr=False)
+
+
+def _plan_returns(setup: WorldSetup, means: FloatArray) -> FloatArray:
+    """True return of the optimal plan of each mean-parameter row (one batched DP)."""
+    if means.shape[0] == 0:
+        return np.zeros(0)
+    uniq, inverse = np.unique(means, axis=0, return_inverse=True)
+    plans = _plans(setup.world, uniq)
+    feats = np.stack([p.features for p in plans])
+    returns = linear_rewards(setup.theta_star[None, :], feats)[0]
+    out: FloatArray = returns[inverse.reshape(-1)]
+    return out
+
+
+def evaluate_index_pairs(
+    setup: WorldSetup,
+    robot: BoolArray,
+    human: BoolArray,
+    prior: Prior,
+    beta: float,
+    *,
+    keep_probs: bool = True,
+) -> TupleResults:
+    """Evaluate tuples given as membership masks over the master set (module docstring).
+
+    Args:
+        setup: The world and its master set.
+        robot: ``C_R`` masks, ``(P, n)``.
+        human: ``C_H`` masks, ``(P, n)``.
+        prior: The prior.
+        beta: Rationality.
+        keep_probs: Whether to keep the ``(P, K)`` beliefs (memory for large runs).
+
+    Returns:
+        The :class:`TupleResults`.
+
+    Raises:
+        UndefinedMeasureError: When a tuple is DETECTABLE (``B_R`` does not exist).
+    """
+    from csmisspec_theory.errors import UndefinedMeasureError
+
+    codes, choice = classify_masks(setup.values, robot, human, tol=1e-9)
+    bad = np.flatnonzero(codes == "DETECTABLE")
+    if bad.size:
+        raise UndefinedMeasureError(
+            f"tuple {int(bad[0])} is DETECTABLE: the human's choice is not in C_R, so the "
+            "robot's belief B_R is undefined"
+        )
+    b_h = posterior_batch(setup.features, human, choice, prior, beta)
+    b_r = posterior_batch(setup.features, robot, choice, prior, beta)
+    e_h, e_r = b_h.entropies(), b_r.entropies()
+    m_h, m_r = b_h.means(), b_r.means()
+    p = robot.shape[0]
+    rets = _plan_returns(setup, np.concatenate([m_h, m_r]))
+    ret_h, ret_r = rets[:p], rets[p:]
+    empty = np.zeros((0, prior.k))
+    return TupleResults(
+        codes=codes,
+        human_choice=choice,
+        robot=robot,
+        human=human,
+        entropy_h=e_h,
+        entropy_r=e_r,
+        entropy_change=e_h - e_r,
+        mean_h=m_h,
+        mean_r=m_r,
+        return_h=ret_h,
+        return_r=ret_r,
+        regret=ret_h - ret_r,
+        probs_h=b_h.probs if keep_probs else empty,
+        probs_r=b_r.probs if keep_probs else empty,
+    )
+
+
+def _masks(pairs: Sequence[IndexPair], n: int) -> tuple[BoolArray, BoolArray]:
+    r = np.zeros((len(pairs), n), dtype=bool)
+    h = np.zeros((len(pairs), n), dtype=bool)
+    for i, (a, b) in enumerate(pairs):
+        r[i, list(a)] = True
+        h[i, list(b)] = True
+    return r, h
+
+
+@dataclass(frozen=True, eq=False)
+class RandomizedRun:
+    """Tuples of every class drawn in several worlds, and their evaluation.
+
+    Attributes:
+        setups: The worlds.
+        pairs: ``pairs[w][code]``: the index tuples of class ``code`` in world ``w``.
+        results: ``results[w]``: the evaluation of world ``w``'s tuples, in the order of the
+            classes then the tuples.
+        labels: ``labels[w]``: the class of each evaluated tuple of world ``w``.
+    """
+
+    setups: list[WorldSetup]
+    pairs: list[dict[MisspecificationClass, list[IndexPair]]]
+    results: list[TupleResults]
+    labels: list[list[MisspecificationClass]]
+
+
+def run_randomized(
+    setups: Sequence[WorldSetup],
+    prior: Prior,
+    beta: float,
+    rng: np.random.Generator,
+    *,
+    per_class: int,
+    classes: Sequence[MisspecificationClass] = PAPER_CLASSES,
+    a2: Literal["mirror", "independent"] = "mirror",
+    a3: Literal["independent", "symmetric"] = "symmetric",
+    keep_probs: bool = True,
+) -> RandomizedRun:
+    """Draw ``per_class`` tuples of each class in each world and evaluate them.
+
+    Worlds are processed in order, each drawing from the same ``rng``, so the whole run is a
+    deterministic function of the generator's seed.
+    """
+    if per_class < 1:
+        raise InvalidArgumentError(f"per_class must be at least 1, got {per_class}")
+    all_pairs: list[dict[MisspecificationClass, list[IndexPair]]] = []
+    results: list[TupleResults] = []
+    labels: list[list[MisspecificationClass]] = []
+    for setup in setups:
+        drawn = sample_class_tuples(
+            setup.values, rng, per_class=per_class, classes=classes, a2=a2, a3=a3, tol=1e-9
+        )
+        flat = [p for m in drawn for p in drawn[m]]
+        lab = [m for m in drawn for _ in drawn[m]]
+        r, h = _masks(flat, len(setup.master))
+        res = evaluate_index_pairs(setup, r, h, prior, beta, keep_probs=keep_probs)
+        if not all(str(m) == c for m, c in zip(lab, res.codes, strict=True)):
+            raise AssertionError("a sampled tuple does not have its class")  # internal invariant
+        all_pairs.append(drawn)
+        results.append(res)
+        labels.append(lab)
+    return RandomizedRun(list(setups), all_pairs, results, labels)
+
+
+def goal_bias_tuple(setup: WorldSetup) -> tuple[BoolArray, BoolArray]:
+    """The goal-bias tuple of paper Section 4.4, as ``(1, n)`` masks ``(robot, human)``.
+
+    ``C_H`` = the master trajectories that end at the goal, ``C_R`` = the whole master set.
+
+    Raises:
+        InvalidArgumentError: When no master trajectory ends at the goal.
+    """
+    human = np.array([[t.ends_at_goal for t in setup.master]])
+    if not human.any():
+        raise InvalidArgumentError("no master-set trajectory ends at the goal; goal bias needs one")
+    return np.ones_like(human), human
+
+
+@dataclass(frozen=True)
+class ExactSummary:
+    """Exact statistics over every ordered pair of subsets of the first ``n`` master elements.
+
+    Attributes:
+        world: The world's name.
+        n: How many master elements were enumerated.
+        pairs: How many ordered pairs of non-empty subsets, ``(2ⁿ − 1)²``.
+        counts: Pairs of each class.
+        mean_entropy_change, mean_regret: Uniform-over-the-class means, per class.
+        a1a2_expected_regret, a1a2_expected_entropy_change: Expectation under the uniform
+            (symmetric) distribution on A1 ∪ A2 pairs (Theorem 1, claim C3).
+        a3_expected_regret, a3_expected_entropy_change: The same on A3 pairs (claim C9).
+        max_abs_antisymmetry: Largest ``|f(x, y) + f(y, x)|`` over the A1, A2 and A3 pairs, for
+            regret and entropy change alike (0.0 when exactly anti-symmetric).
+        condition_violations: Pairs whose two orientations are both non-DETECTABLE but whose
+            human choices differ (the theorem's condition; claim C9 says 0).
+        worst_by_class: Per class, the pairs with ``|C_H| ≥ 2`` whose human choice is strictly
+            the worst element of ``C_R`` (``|C_R| ≥ 2``; claim C7 says only B3).
+        worst_singleton_by_class: The same for ``|C_H| = 1`` (B2 can occur there: the paper's
+            argument needs ``|C_H| > 1``).
+        seconds: Wall time.
+    """
+
+    world: str
+    n: int
+    pairs: int
+    counts: dict[str, int]
+    mean_entropy_change: dict[str, float]
+    mean_regret: dict[str, float]
+    a1a2_expected_regret: float
+    a1a2_expected_entropy_change: float
+    a3_expected_regret: float
+    a3_expected_entropy_change: float
+    max_abs_antisymmetry: float
+    condition_violations: int
+    worst_by_class: dict[str, int]
+    worst_singleton_by_class: dict[str, int]
+    seconds: float
+
+
+def exact_enumeration(setup: WorldSetup, prior: Prior, beta: float, n: int) -> ExactSummary:
+    """Enumerate every ordered pair of subsets of the first ``n`` master elements (SPEC §4).
+
+    Beliefs and plans depend only on (set, chosen element), so they are computed once per
+    distinct key (at most ``n·2ⁿ``) and looked up for the ``(2ⁿ − 1)²`` pairs.
+
+    Raises:
+        InvalidArgumentError: For ``n`` outside ``1 … min(12, |C_M|)``.
+    """
+    import time
+
+    t0 = time.perf_counter()
+    size = len(setup.master)
+    if not 1 <= n <= min(12, size):
+        raise InvalidArgumentError(
+            f"exact enumeration needs 1 <= n <= min(12, |C_M| = {size}), got n = {n}"
+        )
+    sub = WorldSetup(
+        setup.name,
+        setup.world,
+        setup.master[:n],
+        setup.features[:n],
+        setup.values[:n],
+        setup.theta_star,
+    )
+    robot, human = enumerate_pairs(n)
+    codes, choice = classify_masks(sub.values, robot, human, tol=1e-9)
+    k = 2**n - 1
+    weights = 1 << np.arange(n, dtype=np.int64)
+    r_id = robot.astype(np.int64) @ weights  # subset id 1 .. 2^n - 1
+    h_id = human.astype(np.int64) @ weights
+    key_h = h_id * n + choice
+    key_r = r_id * n + choice
+    ok = codes != "DETECTABLE"
+    keys, inverse = np.unique(np.concatenate([key_h[ok], key_r[ok]]), return_inverse=True)
+    inverse = inverse.reshape(-1)
+    key_masks = ((keys[:, None] // n >> np.arange(n)) & 1).astype(bool)
+    beliefs = posterior_batch(sub.features, key_masks, keys % n, prior, beta)
+    ent = beliefs.entropies()
+    rets = _plan_returns(sub, beliefs.means())
+    m_ok = int(ok.sum())
+    ih, ir = inverse[:m_ok], inverse[m_ok:]
+    dh = np.full(codes.shape, np.nan)
+    reg = np.full(codes.shape, np.nan)
+    dh[ok] = ent[ih] - ent[ir]
+    reg[ok] = rets[ih] - rets[ir]
+    idx = np.arange(codes.size)
+    swap_idx = (idx % k) * k + idx // k  # pair (r, h) is at r*k + h; its swap at h*k + r
+
+    def sym_expectation(values: FloatArray, members: npt.NDArray[np.bool_]) -> float:
+        sel = np.flatnonzero(members & (idx < swap_idx))
+        diag = np.flatnonzero(members & (idx == swap_idx))
+        total = members.sum()
+        if total == 0:
+            return math.nan
+        terms = (values[sel] + values[swap_idx[sel]]).tolist() + values[diag].tolist()
+        return math.fsum(terms) / float(total)
+
+    a1a2 = (codes == "A1") | (codes == "A2")
+    a3 = codes == "A3"
+    sym = a1a2 | a3
+    anti = max(
+        float(np.max(np.abs(reg[sym] + reg[swap_idx[sym]]), initial=0.0)),
+        float(np.max(np.abs(dh[sym] + dh[swap_idx[sym]]), initial=0.0)),
+    )
+    both_ok = ok & ok[swap_idx]
+    violations = int(np.sum(both_ok & (choice != choice[swap_idx])))
+    vv = np.broadcast_to(sub.values, robot.shape)
+    others = np.where(robot, vv, np.inf)
+    others[idx, choice] = np.inf
+    worst = ok & (robot.sum(axis=1) >= 2) & (sub.values[choice] < others.min(axis=1) - 1e-9)
+    single = human.sum(axis=1) == 1
+    names = [str(c) for c in (*PAPER_CLASSES, M.EXACT)]
+    counts = {c: int(np.sum(codes == c)) for c in names}
+    return ExactSummary(
+        world=setup.name,
+        n=n,
+        pairs=int(codes.size),
+        counts=counts,
+        mean_entropy_change={
+            c: float(np.mean(dh[codes == c])) if counts[c] else math.nan for c in names
+        },
+        mean_regret={c: float(np.mean(reg[codes == c])) if counts[c] else math.nan for c in names},
+        a1a2_expected_regret=sym_expectation(reg, a1a2),
+        a1a2_expected_entropy_change=sym_expectation(dh, a1a2),
+        a3_expected_regret=sym_expectation(reg, a3),
+        a3_expected_entropy_change=sym_expectation(dh, a3),
+        max_abs_antisymmetry=anti,
+        condition_violations=violations,
+        worst_by_class={c: int(np.sum(worst & ~single & (codes == c))) for c in names},
+        worst_singleton_by_class={c: int(np.sum(worst & single & (codes == c))) for c in names},
+        seconds=time.perf_counter() - t0,
+    )

@@ -1,0 +1,248 @@
+"""Figures of the reproduction (matplotlib, Agg): worlds, box plots, choice sets and beliefs.
+
+Nothing in the package imports this module except :func:`csmisspec_theory.reproduce.reproduce`
+when figures are requested, so ``import csmisspec_theory`` does not pay for matplotlib.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.choices import PAPER_CLASSES
+from csmisspec_theory.inference import Prior
+
+__all__ = [
+    "FIGURES",
+    "plot_belief",
+    "plot_boxes",
+    "plot_trajectories",
+    "plot_world",
+    "write_figures",
+]
+
+FIGURES = (
+    "fig_worlds.png",
+    "fig_entropy_box.png",
+    "fig_regret_box.png",
+    "fig_b2_b3_examples.png",
+    "fig_goal_bias.png",
+)
+"""The figure files :func:`write_figures` writes."""
+
+_CLASSES = [str(c) for c in PAPER_CLASSES]
+_DPI = 110
+
+
+def plot_world(ax: Any, world: Any, title: str = "") -> None:
+    """Draw a gridworld's lava (red), start (S) and goal (G) on ``ax``."""
+    ax.imshow(world.lava, cmap="Reds", vmin=0.0, vmax=1.0, origin="upper")
+    for cell, label in ((world.start, "S"), (world.goal, "G")):
+        ax.text(cell[1], cell[0], label, ha="center", va="center", fontsize=8, weight="bold")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def plot_trajectories(
+    ax: Any,
+    world: Any,
+    trajectories: Sequence[Any],
+    *,
+    colors: Sequence[str] | None = None,
+    title: str = "",
+    width: float = 1.6,
+) -> None:
+    """Draw trajectories (cell paths) over the world's lava."""
+    plot_world(ax, world, title)
+    palette = plt.get_cmap("viridis")
+    for i, traj in enumerate(trajectories):
+        cells = np.array(traj.cells)
+        color = colors[i] if colors is not None else palette(i / max(1, len(trajectories) - 1))
+        jitter = 0.12 * (i - (len(trajectories) - 1) / 2) / max(1, len(trajectories))
+        ax.plot(cells[:, 1] + jitter, cells[:, 0] + jitter, color=color, lw=width, alpha=0.9)
+
+
+def plot_belief(
+    ax: Any,
+    probs: npt.NDArray[np.float64],
+    prior: Prior,
+    theta_star: npt.NDArray[np.float64],
+    title: str = "",
+) -> None:
+    """A belief over the ``(w_lava, w_alive)`` circle; opacity ∝ probability (paper's Figs. 6–8)."""
+    th = prior.thetas
+    p = np.asarray(probs, dtype=np.float64)
+    peak = float(p.max()) if p.size and p.max() > 0 else 1.0
+    ax.plot(np.cos(np.linspace(0, 2 * np.pi, 200)), np.sin(np.linspace(0, 2 * np.pi, 200)),
+            color="0.85", lw=0.8)  # fmt: skip
+    colors = np.zeros((th.shape[0], 4))
+    colors[:, :3] = (0.85, 0.65, 0.13)
+    colors[:, 3] = np.clip(p / peak, 0.03, 1.0)
+    ax.scatter(th[:, 0], th[:, 2], s=36, c=colors, edgecolors="none")
+    ax.scatter([theta_star[0]], [theta_star[2]], marker="x", color="k", s=40, label="θ*")
+    ax.axhline(0, color="0.9", lw=0.5)
+    ax.axvline(0, color="0.9", lw=0.5)
+    ax.set_xlabel("w_lava", fontsize=8)
+    ax.set_ylabel("w_alive", fontsize=8)
+    ax.set_aspect("equal")
+    ax.set_xlim(-1.2, 1.2)
+    ax.set_ylim(-1.2, 1.2)
+    ax.tick_params(labelsize=7)
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def plot_boxes(
+    ax: Any, data: dict[str, npt.NDArray[np.float64]], *, whiskers: str, ylabel: str
+) -> None:
+    """Box plots per class with the paper's conventions.
+
+    ``whiskers="range"`` (Fig. 4: whiskers span the range, median line blue) or ``"iqr"``
+    (Fig. 5: whiskers at the most distant points within 1.5 IQR, outliers omitted, mean line
+    green).
+    """
+    labels = [c for c in _CLASSES if c in data and data[c].size]
+    values = [data[c] for c in labels]
+    if whiskers == "range":
+        ax.boxplot(values, whis=(0, 100), medianprops={"color": "tab:blue"}, showfliers=False)
+    else:
+        ax.boxplot(
+            values,
+            whis=1.5,
+            showfliers=False,
+            showmeans=True,
+            meanline=True,
+            meanprops={"color": "tab:green", "linestyle": "-"},
+            medianprops={"color": "tab:orange"},
+        )
+    ax.set_xticks(range(1, len(labels) + 1), labels)
+    ax.axhline(0, color="0.7", lw=0.6, zorder=0)
+    ax.set_ylabel(ylabel)
+
+
+def _pooled(run: Any, attr: str) -> dict[str, npt.NDArray[np.float64]]:
+    return {
+        c: np.concatenate([getattr(r, attr)[r.codes == c] for r in run.results]) for c in _CLASSES
+    }
+
+
+def _example_tuples(run: Any) -> tuple[int, int, int]:
+    """A world, a B3 tuple with the largest regret there, and a B2 tuple in the same world."""
+    best = (-np.inf, 0, 0)
+    for w, res in enumerate(run.results):
+        for i in np.flatnonzero(res.codes == "B3"):
+            if res.regret[i] > best[0]:
+                best = (float(res.regret[i]), w, int(i))
+    _, w, i3 = best
+    res = run.results[w]
+    b2 = np.flatnonzero(res.codes == "B2")
+    same_choice = [j for j in b2 if res.human_choice[j] == res.human_choice[i3]]
+    i2 = int(same_choice[0] if same_choice else b2[0])
+    return w, i2, i3
+
+
+def write_figures(
+    out: Path,
+    paper: Any,
+    large: Any | None,
+    goal_setup: Any,
+    goal: Any,
+    prior: Prior,
+    theta_star: npt.NDArray[np.float64],
+) -> list[str]:
+    """Write every figure of the reproduction into ``out`` (names in :data:`FIGURES`)."""
+    written = []
+    setups = paper.setups
+
+    fig, axes = plt.subplots(1, len(setups) + 1, figsize=(2.6 * (len(setups) + 1), 2.9))
+    for ax, s in zip(axes, setups, strict=False):
+        plot_world(ax, s.world, f"{s.name} (|C_M| = {len(s.master)})")
+    plot_world(axes[-1], goal_setup.world, f"goal bias (|C_M| = {len(goal_setup.master)})")
+    fig.suptitle("Gridworlds: lava in red (paper's Fig. 2, our seeded maps)", fontsize=10)
+    fig.tight_layout()
+    written.append(_save(fig, out / "fig_worlds.png"))
+
+    for attr, name, whiskers, label in (
+        ("entropy_change", "fig_entropy_box.png", "range", "entropy change ΔH (nats)"),
+        ("regret", "fig_regret_box.png", "iqr", "regret"),
+    ):
+        runs = [(f"paper run (N = {_pooled(paper, attr)['A1'].size} per class)", paper)]
+        if large is not None:
+            runs.append((f"large run (N = {_pooled(large, attr)['A1'].size} per class)", large))
+        fig, axes = plt.subplots(1, len(runs), figsize=(5.2 * len(runs), 3.8), squeeze=False)
+        for ax, (title, run) in zip(axes[0], runs, strict=True):
+            plot_boxes(ax, _pooled(run, attr), whiskers=whiskers, ylabel=label)
+            ax.set_title(title, fontsize=9)
+        note = (
+            "whiskers: range; blue: median (paper's Fig. 4)"
+            if whiskers == "range"
+            else "whiskers: 1.5 IQR, outliers omitted; green: mean (paper's Fig. 5)"
+        )
+        fig.suptitle(note, fontsize=9)
+        fig.tight_layout()
+        written.append(_save(fig, out / name))
+
+    w, i2, i3 = _example_tuples(paper)
+    setup, res = setups[w], paper.results[w]
+    master = setup.master
+
+    def members(mask: npt.NDArray[np.bool_]) -> list[Any]:
+        return [master[j] for j in np.flatnonzero(mask)]
+
+    fig, axes = plt.subplots(2, 3, figsize=(9.6, 6.6))
+    plot_trajectories(axes[0, 0], setup.world, members(res.human[i3]), title="C_H (B3 tuple)")
+    plot_trajectories(
+        axes[0, 1], setup.world, [master[res.human_choice[i3]]], colors=["k"], title="c_H"
+    )
+    plot_trajectories(axes[0, 2], setup.world, members(res.robot[i2]), title="C_R2 (B2)")
+    plot_belief(axes[1, 0], res.probs_h[i3], prior, theta_star, "P(θ | c_H, C_H) (correct)")
+    plot_belief(axes[1, 1], res.probs_r[i2], prior, theta_star, "P(θ | c_H, C_R2) (B2)")
+    plot_belief(axes[1, 2], res.probs_r[i3], prior, theta_star, "P(θ | c_H, C_R3) (B3)")
+    fig.suptitle(
+        f"{setup.name}: B2 regret {res.regret[i2]:.3f}, B3 regret {res.regret[i3]:.3f} "
+        "(paper's Figs. 3, 6–8)",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    written.append(_save(fig, out / "fig_b2_b3_examples.png"))
+
+    gm = goal_setup.master
+    only_robot = [t for t in gm if not t.ends_at_goal]
+    fig, axes = plt.subplots(1, 4, figsize=(12.4, 3.4))
+    plot_trajectories(axes[0], goal_setup.world, [t for t in gm if t.ends_at_goal], title="C_H")
+    plot_trajectories(
+        axes[1],
+        goal_setup.world,
+        [*[t for t in gm if t.ends_at_goal], *only_robot],
+        colors=["0.4"] * (len(gm) - len(only_robot)) + ["tab:blue"] * len(only_robot),
+        title="C_R (robot only: blue)",
+    )
+    plot_trajectories(
+        axes[2], goal_setup.world, [gm[goal.human_choice[0]]], colors=["k"], title="feedback c_H"
+    )
+    plot_belief(axes[3], goal.probs_r[0], prior, theta_star, "P(θ | c_H, C_R)")
+    fig.suptitle(
+        f"Goal bias: {goal.codes[0]}, ΔH = {goal.entropy_change[0]:.3f}, "
+        f"regret = {goal.regret[0]:.3f} (paper's Figs. 9–10: −0.614, 0.666)",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    written.append(_save(fig, out / "fig_goal_bias.png"))
+    return written
+
+
+def _save(fig: Any, path: Path) -> str:
+    fig.savefig(path, dpi=_DPI, metadata={"Software": None})
+    plt.close(fig)
+    return path.name
