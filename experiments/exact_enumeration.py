@@ -1,0 +1,49 @@
+"""Exact mode: every ordered pair of subsets of the first n master elements (claims C3, C7, C9).
+
+For each of the paper's worlds, enumerates all (2^n - 1)^2 ordered pairs, classifies them, and
+computes the exact symmetric-mixture expectations of regret over A1 ∪ A2 and over A3.
+
+    python experiments/exact_enumeration.py [--n 10] [--smoke]
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass
+
+import csmisspec_theory as cs
+from csmisspec_theory.experiment import ExactSummary, exact_enumeration, setup_world
+
+
+@dataclass(frozen=True)
+class Config:
+    """Typed configuration of this experiment (the seed, prior size K, rationality β, …)."""
+
+    k: int = 72
+    beta: float = 1.0
+    n: int = 10
+
+
+def main(config: Config) -> list[ExactSummary]:
+    prior = cs.circle_prior(config.k)
+    theta_star = cs.default_theta_star(config.k)
+    out = []
+    for i, world in enumerate(cs.paper_gridworlds()):
+        setup = setup_world(f"world {i}", world, prior, theta_star)
+        ex = exact_enumeration(setup, prior, config.beta, min(config.n, len(setup.master)))
+        out.append(ex)
+        print(
+            f"{ex.world}: n = {ex.n}, {ex.pairs} pairs in {ex.seconds:.2f} s; "
+            f"E[regret | A1∪A2] = {ex.a1a2_expected_regret!r}, "
+            f"E[regret | A3] = {ex.a3_expected_regret!r}, "
+            f"condition violations = {ex.condition_violations}"
+        )
+    return out
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--n", type=int, default=10)
+    parser.add_argument("--smoke", action="store_true", help="a seconds-long run")
+    args = parser.parse_args()
+    main(Config(k=24, n=5) if args.smoke else Config(n=args.n))

@@ -1,0 +1,49 @@
+"""Goal bias in the fifth world (paper Sections 4.4 and 6.1; claim C8).
+
+The human only considers demonstrations that end at the goal (C_H); the robot considers the
+whole master set (C_R). Prints the class, the entropy change and the regret beside the paper's.
+
+    python experiments/goal_bias.py [--beta 1.0] [--smoke]
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass
+
+import csmisspec_theory as cs
+from csmisspec_theory.experiment import evaluate_index_pairs, goal_bias_tuple, setup_world
+
+
+@dataclass(frozen=True)
+class Config:
+    """Typed configuration of this experiment (the seed, prior size K, rationality β, …)."""
+
+    k: int = 72
+    beta: float = 1.0
+
+
+def main(config: Config) -> dict[str, float | str]:
+    prior = cs.circle_prior(config.k)
+    setup = setup_world(
+        "goal bias", cs.goal_bias_gridworld(), prior, cs.default_theta_star(config.k)
+    )
+    robot, human = goal_bias_tuple(setup)
+    res = evaluate_index_pairs(setup, robot, human, prior, config.beta)
+    out: dict[str, float | str] = {
+        "class": str(res.codes[0]),
+        "entropy_change": float(res.entropy_change[0]),
+        "regret": float(res.regret[0]),
+    }
+    print(f"|C_R| = {int(robot.sum())}, |C_H| = {int(human.sum())}, class {out['class']}")
+    print(f"entropy change {out['entropy_change']:+.4f} (paper -0.614)")
+    print(f"regret         {out['regret']:+.4f} (paper  0.666)")
+    return out
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--beta", type=float, default=1.0)
+    parser.add_argument("--smoke", action="store_true", help="a seconds-long run")
+    args = parser.parse_args()
+    main(Config(k=24) if args.smoke else Config(beta=args.beta))

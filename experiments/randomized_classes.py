@@ -1,0 +1,73 @@
+"""Randomised choice sets per class in the paper's four worlds (paper Sections 4.2, 5.1, 6).
+
+Draws tuples of each class A1 A2 A3 B2 B3 in each world, evaluates entropy change and regret,
+and prints the per-class summary (the paper's Tables 2-4 and Figs. 4-5 come from this run;
+``csmisspec reproduce`` writes them all to files).
+
+    python experiments/randomized_classes.py [--per-class 6] [--seed 0] [--smoke]
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass
+
+import numpy as np
+
+import csmisspec_theory as cs
+from csmisspec_theory.experiment import run_randomized, setup_world
+
+
+@dataclass(frozen=True)
+class Config:
+    """Typed configuration of this experiment (the seed, prior size K, rationality β, …)."""
+
+    seed: int = 0
+    k: int = 72
+    beta: float = 1.0
+    per_class: int = 6
+    a2_mode: str = "mirror"
+    a3_mode: str = "symmetric"
+
+
+def main(config: Config) -> dict[str, dict[str, float]]:
+    prior = cs.circle_prior(config.k)
+    theta_star = cs.default_theta_star(config.k)
+    setups = [
+        setup_world(f"world {i}", w, prior, theta_star) for i, w in enumerate(cs.paper_gridworlds())
+    ]
+    run = run_randomized(
+        setups,
+        prior,
+        config.beta,
+        np.random.default_rng(config.seed),
+        per_class=config.per_class,
+        a2=config.a2_mode,  # type: ignore[arg-type]
+        a3=config.a3_mode,  # type: ignore[arg-type]
+    )
+    summary: dict[str, dict[str, float]] = {}
+    print(f"{'class':6} {'N':>4} {'mean ΔH':>9} {'median ΔH':>10} {'mean regret':>12}")
+    for code in ("A1", "A2", "A3", "B2", "B3"):
+        dh = np.concatenate([r.entropy_change[r.codes == code] for r in run.results])
+        rg = np.concatenate([r.regret[r.codes == code] for r in run.results])
+        summary[code] = {
+            "n": float(dh.size),
+            "mean_entropy_change": float(dh.mean()),
+            "median_entropy_change": float(np.median(dh)),
+            "mean_regret": float(rg.mean()),
+        }
+        print(f"{code:6} {dh.size:4d} {dh.mean():9.4f} {np.median(dh):10.4f} {rg.mean():12.4f}")
+    return summary
+
+
+if __name__ == "__main__":
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--per-class", type=int, default=6)
+    parser.add_argument("--beta", type=float, default=1.0)
+    parser.add_argument("--smoke", action="store_true", help="a seconds-long run")
+    args = parser.parse_args()
+    cfg = Config(seed=args.seed, per_class=args.per_class, beta=args.beta)
+    if args.smoke:
+        cfg = Config(seed=args.seed, k=24, per_class=2)
+    main(cfg)

@@ -1,0 +1,194 @@
+"""The paper reproduction: CLI smoke run, outputs, exact claims, determinism, interruption."""
+
+from __future__ import annotations
+
+import csv
+import json
+import runpy
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+
+import csmisspec_theory as cs
+from csmisspec_theory.cli import main
+from csmisspec_theory.experiment import evaluate_index_pairs, exact_enumeration, setup_world
+from csmisspec_theory.plotting import FIGURES
+from csmisspec_theory.reproduce import ReproductionConfig, reproduce
+
+EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"
+TEXT_OUTPUTS = [
+    "samples.csv",
+    "samples_large.csv",
+    "summary.md",
+    "claims.md",
+    "classes.csv",
+    "classes.md",
+    "exact.csv",
+    "exact.md",
+    "goal_bias.csv",
+    "goal_bias.md",
+    "table2_entropy.csv",
+    "table2_entropy.md",
+    "table3_regret.csv",
+    "table3_regret.md",
+    "table4_regret.csv",
+    "table4_regret.md",
+]
+
+
+@pytest.fixture(scope="module")
+def smoke_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("smoke") / "results"
+    result = CliRunner().invoke(main, ["reproduce", "--smoke", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "Open" in result.output
+    return out
+
+
+def test_every_output_exists(smoke_dir: Path) -> None:
+    names = {p.name for p in smoke_dir.iterdir()}
+    expected = {*TEXT_OUTPUTS, "claims.json", "metadata.json", *FIGURES}
+    assert expected <= names
+    assert not [p for p in smoke_dir.parent.iterdir() if "partial" in p.name]
+
+
+def test_per_sample_csv_is_well_formed(smoke_dir: Path) -> None:
+    with (smoke_dir / "samples.csv").open() as f:
+        rows = list(csv.DictReader(f))
+    cfg = ReproductionConfig.smoke()
+    assert len(rows) == 4 * 5 * cfg.tuples_per_class
+    for row in rows:
+        assert row["class"] in {"A1", "A2", "A3", "B2", "B3"}
+        assert np.isfinite(float(row["entropy_change"]))
+        assert np.isfinite(float(row["regret"]))
+        robot = {int(x) for x in row["robot"].split()}
+        assert int(row["human_choice"]) in robot
+        assert int(row["size_r"]) == len(robot)
+    assert {"mean_h_lava", "mean_r_alive", "tuple_id", "world"} <= set(rows[0])
+
+
+def test_pngs_open(smoke_dir: Path) -> None:
+    import matplotlib.image as mpimg
+
+    for name in FIGURES:
+        img = mpimg.imread(smoke_dir / name)
+        assert img.ndim == 3
+        assert img.shape[0] > 100
+        assert img.shape[1] > 100
+
+
+def test_exact_claims_hold_and_every_claim_is_decided(smoke_dir: Path) -> None:
+    claims = json.loads((smoke_dir / "claims.json").read_text())
+    assert set(claims) == {f"C{i}" for i in range(1, 10)}
+    for cid in ("C1", "C2", "C3", "C7", "C9"):
+        assert claims[cid]["holds"] is True, (cid, claims[cid]["value"])
+    # C8's structural part: the goal-bias tuple is B2 (the signs are reported, see claims.md).
+    assert claims["C8"]["value"]["class"] == "B2"
+    for c in claims.values():
+        assert c["holds"] in (True, False)
+        assert c["statistic"]
+    md = (smoke_dir / "claims.md").read_text()
+    assert all(f"| C{i} |" in md for i in range(1, 10))
+
+
+def test_same_seed_same_bytes(tmp_path: Path, smoke_dir: Path) -> None:
+    out = tmp_path / "again"
+    reproduce(ReproductionConfig.smoke(), out)
+    for name in [*TEXT_OUTPUTS, "claims.json"]:
+        assert (out / name).read_bytes() == (smoke_dir / name).read_bytes(), name
+
+
+def test_other_seed_other_samples(tmp_path: Path, smoke_dir: Path) -> None:
+    cfg = ReproductionConfig(**{**ReproductionConfig.smoke().__dict__, "seed": 1, "figures": False})
+    reproduce(cfg, tmp_path)
+    assert (tmp_path / "samples.csv").read_bytes() != (smoke_dir / "samples.csv").read_bytes()
+
+
+def test_interrupted_run_leaves_no_files(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from csmisspec_theory import plotting
+
+    def interrupt(*args: object, **kwargs: object) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(plotting, "write_figures", interrupt)
+    out = tmp_path / "results"
+    with pytest.raises(KeyboardInterrupt):
+        reproduce(ReproductionConfig.smoke(), out)
+    assert not out.exists()
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--beta", "-1"], "beta"),
+        (["--tuples-per-class", "3"], "even"),
+        (["--exact-n", "13"], "exact-n"),
+    ],
+)
+def test_cli_user_errors_are_one_line(tmp_path: Path, args: list[str], message: str) -> None:
+    result = CliRunner().invoke(main, ["reproduce", "--out", str(tmp_path / "o"), *args])
+    assert result.exit_code != 0
+    assert message in result.output
+    assert "Traceback" not in result.output
+    assert not (tmp_path / "o").exists()
+
+
+def test_array_evaluation_equals_pair_evaluation() -> None:
+    """Two implementations: the experiments' array path and the public evaluate_pairs."""
+    prior = cs.circle_prior(24)
+    ts = cs.default_theta_star(24)
+    setup = setup_world("w", cs.paper_gridworlds()[1], prior, ts)
+    rng = np.random.default_rng(7)
+    pairs = [
+        p for code in ("A1", "A3", "B2", "B3") for p in cs.sample_tuples(setup.values, code, 3, rng)
+    ]
+    r = np.zeros((len(pairs), len(setup.master)), dtype=bool)
+    h = np.zeros_like(r)
+    for i, (a, b) in enumerate(pairs):
+        r[i, list(a)] = True
+        h[i, list(b)] = True
+    arrays = evaluate_index_pairs(setup, r, h, prior, 1.0)
+    objects = cs.evaluate_pairs(setup.world, setup.master, pairs, ts, prior, 1.0)
+    for i, ev in enumerate(objects):
+        assert ev.entropy_change == arrays.entropy_change[i]
+        assert ev.regret == arrays.regret[i]
+        assert ev.human_choice_index == arrays.human_choice[i]
+        assert str(ev.classification.code) == arrays.codes[i]
+
+
+def test_exact_enumeration_matches_brute_force() -> None:
+    """Exact mode's cached lookups agree with evaluating every pair directly (n = 4)."""
+    prior = cs.circle_prior(24)
+    ts = cs.default_theta_star(24)
+    setup = setup_world("w", cs.paper_gridworlds()[0], prior, ts)
+    ex = exact_enumeration(setup, prior, 1.0, 4)
+    sub = setup.master[:4]
+    total: dict[str, list[float]] = {}
+    for rmask in range(1, 16):
+        for hmask in range(1, 16):
+            robot = [i for i in range(4) if rmask >> i & 1]
+            human = [i for i in range(4) if hmask >> i & 1]
+            c = cs.classify(robot, human, dict(enumerate(setup.values[:4])), tol=1e-9)
+            if c.detectable:
+                continue
+            ev = cs.evaluate_pairs(setup.world, sub, [(robot, human)], ts, prior, 1.0)[0]
+            total.setdefault(str(c.code), []).append(ev.regret)
+    assert ex.pairs == 225
+    for code, values in total.items():
+        assert ex.counts[code] == len(values)
+        assert ex.mean_regret[code] == pytest.approx(float(np.mean(values)), abs=1e-12)
+    assert ex.a1a2_expected_regret == 0.0
+    assert ex.condition_violations == 0
+
+
+@pytest.mark.parametrize(
+    "script", ["randomized_classes.py", "goal_bias.py", "exact_enumeration.py"]
+)
+def test_experiment_scripts_smoke(script: str, monkeypatch: pytest.MonkeyPatch, capsys) -> None:
+    monkeypatch.setattr(sys, "argv", [script, "--smoke"])
+    runpy.run_path(str(EXPERIMENTS / script), run_name="__main__")
+    assert capsys.readouterr().out.strip()
