@@ -1,0 +1,290 @@
+"""Shared pieces of the proof modules: `Check`, exact checks, reporting, a naive classifier.
+
+The classifier is a standalone transcription of the SPEC §2.2 rules.
+
+The transcription is deliberately independent of the package's classifier: it is written from
+the SPEC's wording, with Python sets and lists and exact (integer or rational) rewards, so that
+the proofs and the package form two oracles for the same definitions.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Callable, Hashable, Iterable, Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from functools import cache
+
+import sympy as sp
+
+__all__ = [
+    "Check",
+    "check_equal",
+    "check_nonnegative",
+    "check_true",
+    "classify",
+    "location",
+    "nonempty_subsets",
+    "nonnegative_certificate",
+    "optimal_human_choice",
+    "relation",
+    "report",
+    "weak_orderings",
+]
+
+
+@dataclass(frozen=True)
+class Check:
+    """The outcome of one machine-checked step of a proof.
+
+    Attributes:
+        name: What is established, in one line.
+        method: How it is established (e.g. "sympy cancel", "enumeration").
+        passed: Whether the check succeeded.
+        detail: Evidence: the residual expression, the number of cases, a counterexample.
+    """
+
+    name: str
+    method: str
+    passed: bool
+    detail: str
+
+
+# --------------------------------------------------------------------------------------------
+# Exact checks
+# --------------------------------------------------------------------------------------------
+
+
+def check_equal(
+    name: str,
+    expr: sp.Expr,
+    expected: sp.Expr | int,
+    simplifier: Callable[[sp.Expr], sp.Expr] = sp.cancel,
+    *,
+    method: str | None = None,
+) -> Check:
+    """Check that ``simplifier(expr - expected)`` is *structurally* the integer 0.
+
+    Nothing is counted as proved unless the targeted simplification returns exactly ``0``; a
+    residual that sympy merely fails to simplify makes the check fail (it never passes silently).
+
+    Args:
+        name: What the identity establishes.
+        expr: The left-hand side.
+        expected: The exact right-hand side.
+        simplifier: A targeted simplification (``cancel``, ``expand``, ``together`` ...).
+        method: The method label; defaults to ``"sympy <simplifier name>"``.
+
+    Returns:
+        The check, with the residual in ``detail``.
+    """
+    residual = simplifier(sp.sympify(expr) - sp.sympify(expected))
+    label = method or f"sympy {getattr(simplifier, '__name__', 'simplification')}"
+    passed = residual == sp.Integer(0)
+    return Check(name, label, passed, f"residual = {residual}")
+
+
+def check_true(name: str, method: str, passed: bool, detail: str) -> Check:
+    """Wrap a boolean result (an enumeration, a SAT answer) as a `Check`."""
+    return Check(name, method, bool(passed), detail)
+
+
+def nonnegative_certificate(
+    expr: sp.Expr, variables: Sequence[sp.Symbol], *, strict: bool = False
+) -> tuple[bool, str]:
+    """Certify ``expr >= 0`` on the non-negative orthant (``expr > 0`` on the positive one).
+
+    The expression is brought to one fraction with `sympy.together`; numerator and denominator
+    are expanded into polynomials in ``variables``. If every coefficient of both is a
+    non-negative number, and the denominator's constant term is positive, the expression is a
+    ratio of polynomials that are non-negative (the denominator strictly positive) on the
+    non-negative orthant, hence itself non-negative there. The certificate is sufficient, not
+    necessary: ``False`` means "not certified", never "negative". With ``strict`` the numerator
+    must moreover be a non-zero polynomial: one with non-negative coefficients is then strictly
+    positive wherever every variable is.
+
+    Args:
+        expr: A rational function of ``variables`` (other symbols must not occur).
+        variables: The symbols ranging over ``[0, ∞)`` (``(0, ∞)`` when ``strict``).
+        strict: Certify strict positivity.
+
+    Returns:
+        ``(certified, detail)``.
+    """
+    num, den = sp.fraction(sp.together(sp.sympify(expr)))
+    num_poly = sp.Poly(sp.expand(num), *variables)
+    den_poly = sp.Poly(sp.expand(den), *variables)
+    coeffs_ok = all(
+        c.is_number and c.is_nonnegative for c in (*num_poly.coeffs(), *den_poly.coeffs())
+    )
+    const = den_poly.coeff_monomial(1)
+    den_ok = bool(const.is_number and const.is_positive)
+    detail = (
+        f"numerator: {len(num_poly.terms())} terms, denominator: {len(den_poly.terms())} terms, "
+        f"all coefficients >= 0: {coeffs_ok}, denominator constant term: {const}"
+    )
+    nonzero = not num_poly.is_zero
+    if strict:
+        detail += f", numerator non-zero: {nonzero}"
+    return bool(coeffs_ok and den_ok and (nonzero or not strict)), detail
+
+
+def check_nonnegative(
+    name: str,
+    expr: sp.Expr,
+    variables: Sequence[sp.Symbol],
+    *,
+    strict: bool = False,
+    method: str | None = None,
+) -> Check:
+    """A `Check` that ``expr >= 0`` (``> 0`` when ``strict``): see `nonnegative_certificate`."""
+    ok, detail = nonnegative_certificate(expr, variables, strict=strict)
+    return Check(name, method or "together + non-negative-coefficient certificate", ok, detail)
+
+
+# --------------------------------------------------------------------------------------------
+# Reporting
+# --------------------------------------------------------------------------------------------
+
+
+def report(result: str, method: str, checks: Sequence[Check]) -> int:
+    """Print what a proof module established and return a process exit code.
+
+    Args:
+        result: The module's ``RESULT``.
+        method: The module's ``METHOD``.
+        checks: The outcome of its ``verify()``.
+
+    Returns:
+        ``0`` when every check passed, ``1`` otherwise.
+    """
+    print(f"{result}\n  method: {method}")
+    for check in checks:
+        mark = "PASS" if check.passed else "FAIL"
+        print(f"  [{mark}] {check.name}\n         ({check.method}) {check.detail}")
+    failed = [c for c in checks if not c.passed]
+    verdict = "ESTABLISHED" if not failed else f"NOT ESTABLISHED ({len(failed)} failed)"
+    print(f"  {len(checks) - len(failed)}/{len(checks)} checks passed: {verdict}")
+    return 0 if not failed else 1
+
+
+# --------------------------------------------------------------------------------------------
+# Finite models: universes, subsets, weak orderings
+# --------------------------------------------------------------------------------------------
+
+
+@cache
+def nonempty_subsets(n: int) -> tuple[tuple[int, ...], ...]:
+    """All non-empty subsets of the universe ``0..n-1``, each listed in master order (ascending)."""
+    return tuple(subset for k in range(1, n + 1) for subset in itertools.combinations(range(n), k))
+
+
+@cache
+def weak_orderings(n: int) -> tuple[tuple[int, ...], ...]:
+    """All weak orderings (total preorders, i.e. rankings with ties) of ``n`` elements.
+
+    Each is a reward vector ``v`` with values in ``0..k-1`` taking every value in that range
+    (k the number of levels), so every pattern of ties and strict preferences occurs exactly
+    once. There are Fubini-many: 1, 3, 13, 75, 541 for n = 1..5.
+    """
+    out = []
+    for values in itertools.product(range(n), repeat=n):
+        if set(values) == set(range(max(values) + 1)):
+            out.append(values)
+    return tuple(out)
+
+
+# --------------------------------------------------------------------------------------------
+# Naive transcription of SPEC §2.2 (tol = 0, exact rewards)
+# --------------------------------------------------------------------------------------------
+
+Reward = Mapping[Hashable, object] | Sequence[object]
+
+
+def _value(v: Reward, c: Hashable) -> object:
+    return v[c]  # type: ignore[index]
+
+
+def optimal_human_choice(
+    robot: Iterable[Hashable], human: Sequence[Hashable], v: Reward
+) -> Hashable:
+    """The optimal human's choice of SPEC §2.2.
+
+    A maximiser of ``v`` over ``human``, preferring, among tied maximisers, one also in
+    ``robot``, then the first in the order of ``human``.
+    """
+    robot_set = set(robot)
+    best = max(_value(v, c) for c in human)  # type: ignore[type-var]
+    maximisers = [c for c in human if _value(v, c) >= best]  # type: ignore[operator]
+    in_robot = [c for c in maximisers if c in robot_set]
+    return (in_robot or maximisers)[0]
+
+
+def relation(robot: Iterable[Hashable], human: Iterable[Hashable]) -> str:
+    """SPEC §2.2 relation of ``C_R`` to ``C_H``: EQUAL, SUBSET, SUPERSET, INTERSECTING, DISJOINT."""
+    r, h = set(robot), set(human)
+    if r == h:
+        return "EQUAL"
+    if r < h:
+        return "SUBSET"
+    if r > h:
+        return "SUPERSET"
+    if r & h:
+        return "INTERSECTING"
+    return "DISJOINT"
+
+
+def location(robot: Iterable[Hashable], human: Iterable[Hashable], v: Reward) -> str:
+    """SPEC §2.2 location of the optimum ``v*`` of ``C_R ∪ C_H``: BOTH, ROBOT_ONLY, HUMAN_ONLY."""
+    r, h = set(robot), set(human)
+    v_star = max(_value(v, c) for c in r | h)  # type: ignore[type-var]
+    attaining = {c for c in r | h if _value(v, c) >= v_star}  # type: ignore[operator]
+    if attaining & r & h:
+        return "BOTH"
+    if attaining & (r - h):
+        return "ROBOT_ONLY"
+    return "HUMAN_ONLY"
+
+
+_DIGIT = {"SUBSET": "1", "SUPERSET": "2", "INTERSECTING": "3"}
+
+
+def classify(
+    robot: Sequence[Hashable],
+    human: Sequence[Hashable],
+    v: Reward,
+    human_choice: Hashable | None = None,
+) -> str:
+    """SPEC §2.2 code of ``⟨C_R, C_H⟩``, as a string.
+
+    A would-be ``"B1"`` is *not* excluded here: the code is assembled mechanically as letter +
+    digit, so the B1 proof can observe whether it ever arises.
+
+    Returns:
+        One of ``DETECTABLE``, ``EXACT``, ``A1`` ... ``B3`` (``B1`` included in principle),
+        ``UNCLASSIFIED``.
+    """
+    c_h = optimal_human_choice(robot, human, v) if human_choice is None else human_choice
+    rel = relation(robot, human)
+    if c_h not in set(robot):
+        return "DETECTABLE"
+    if rel == "EQUAL":
+        return "EXACT"
+    digit = _DIGIT[rel]  # DISJOINT is impossible here: c_H lies in both sets
+    loc = location(robot, human, v)
+    if loc == "BOTH":
+        return "A" + digit
+    if loc == "ROBOT_ONLY":
+        return "B" + digit
+    return "UNCLASSIFIED"
+
+
+def all_tuples(n: int) -> Iterator[tuple[tuple[int, ...], tuple[int, ...], tuple[int, ...]]]:
+    """Every ``(v, C_R, C_H)`` over the universe ``0..n-1``.
+
+    All weak orderings ``v`` and all ordered pairs of non-empty subsets, each in master order.
+    """
+    subsets = nonempty_subsets(n)
+    for v in weak_orderings(n):
+        for robot in subsets:
+            for human in subsets:
+                yield v, robot, human
