@@ -197,7 +197,8 @@ def evaluate_pairs(
             raise InvalidTypeError(f"master[{i}] must be a Trajectory, got {type(traj).__name__}")
     n = len(items)
     features = np.stack([traj.features for traj in items])
-    values = linear_rewards(t_star[None, :], features)[0]
+    with np.errstate(under="ignore"):
+        values = linear_rewards(t_star[None, :], features)[0]
     reward = {traj: float(v) for traj, v in zip(items, values.tolist(), strict=True)}
 
     classes: list[Classification[Trajectory]] = []
@@ -239,7 +240,8 @@ def evaluate_pairs(
     inverse = inverse.reshape(-1)
     plans = optimal_trajectories(w, distinct, chunk_size=chunk_size)
     plan_features = np.stack([plan.features for plan in plans])
-    returns = linear_rewards(t_star[None, :], plan_features)[0]
+    with np.errstate(under="ignore"):
+        returns = linear_rewards(t_star[None, :], plan_features)[0]
 
     out = []
     for p in range(count):

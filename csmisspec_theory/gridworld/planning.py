@@ -129,7 +129,8 @@ class Trajectory:
             InvalidArgumentError: When ``theta`` is not a finite vector of shape ``(3,)``.
         """
         t = _thetas(theta, "theta", single=True)
-        return float(linear_rewards(t, self.features[None, :])[0, 0])
+        with np.errstate(under="ignore"):
+            return float(linear_rewards(t, self.features[None, :])[0, 0])
 
     def __repr__(self) -> str:
         f = self.features
@@ -261,7 +262,8 @@ def _solve_chunk(
     m = thetas.shape[0]
     # Rewards of entering each state, (S, m): states on the first axis make every shifted
     # slice a contiguous block.
-    reward = linear_rewards(thetas, world.features.reshape(n_states, 3)).T.copy()
+    with np.errstate(under="ignore"):  # tiny θ·φ products may flush to zero: harmless
+        reward = linear_rewards(thetas, world.features.reshape(n_states, 3)).T.copy()
     # entry[k][s'] = θ·φ(s') + (0 if s' is the goal else V_k(s')), for k = 0 .. horizon − 1.
     size = (horizon + 1) * n_states * m
     if workspace is None or workspace.size < size:
