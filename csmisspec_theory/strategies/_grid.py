@@ -41,20 +41,17 @@ def lava_values() -> st.SearchStrategy[float]:
     )
 
 
-@st.composite
 def lava_grids(
-    draw: st.DrawFn,
     *,
     min_rows: int = 1,
     max_rows: int = 4,
     min_cols: int = 1,
     max_cols: int = 4,
     values: st.SearchStrategy[float] | None = None,
-) -> np.ndarray[Any, np.dtype[np.float64]]:
+) -> st.SearchStrategy[np.ndarray[Any, np.dtype[np.float64]]]:
     """Lava grids: ``(H, W)`` float arrays with ``min_rows ≤ H ≤ max_rows`` (likewise ``W``).
 
     Args:
-        draw: Supplied by hypothesis.
         min_rows: Smallest number of rows, ``≥ 1``.
         max_rows: Largest number of rows.
         min_cols: Smallest number of columns, ``≥ 1``.
@@ -69,15 +66,14 @@ def lava_grids(
     _check_range("rows", min_rows, max_rows, 1)
     _check_range("cols", min_cols, max_cols, 1)
     cell = lava_values() if values is None else values
-    n_rows = draw(st.integers(min_rows, max_rows))
-    n_cols = draw(st.integers(min_cols, max_cols))
-    cells = draw(st.lists(cell, min_size=n_rows * n_cols, max_size=n_rows * n_cols))
-    return np.array(cells, dtype=np.float64).reshape(n_rows, n_cols)
+    return st.tuples(st.integers(min_rows, max_rows), st.integers(min_cols, max_cols)).flatmap(
+        lambda shape: st.lists(
+            cell, min_size=shape[0] * shape[1], max_size=shape[0] * shape[1]
+        ).map(lambda cells: np.array(cells, dtype=np.float64).reshape(shape))
+    )
 
 
-@st.composite
 def gridworlds(
-    draw: st.DrawFn,
     *,
     min_rows: int = 1,
     max_rows: int = 4,
@@ -87,14 +83,13 @@ def gridworlds(
     max_horizon: int = 5,
     lava: st.SearchStrategy[float] | None = None,
     corners: bool = False,
-) -> Gridworld:
+) -> st.SearchStrategy[Gridworld]:
     """Random valid gridworlds (SPEC §3).
 
     Sizes, lava, horizon and (unless ``corners``) start and goal are drawn; start and goal are
     distinct cells, so grids have at least two cells.
 
     Args:
-        draw: Supplied by hypothesis.
         min_rows: Smallest number of rows, ``≥ 1``.
         max_rows: Largest number of rows.
         min_cols: Smallest number of columns, ``≥ 1``.
@@ -124,6 +119,25 @@ def gridworlds(
             f"max_rows={max_rows} and max_cols={max_cols} only allow a 1 x 1 grid, where start "
             "and goal cannot differ"
         )
+    if not isinstance(corners, bool):
+        raise InvalidArgument(f"corners must be a bool, got {corners!r}")
+    return _gridworlds(
+        min_rows, max_rows, min_cols, max_cols, min_horizon, max_horizon, lava, corners
+    )
+
+
+@st.composite
+def _gridworlds(
+    draw: st.DrawFn,
+    min_rows: int,
+    max_rows: int,
+    min_cols: int,
+    max_cols: int,
+    min_horizon: int,
+    max_horizon: int,
+    lava: st.SearchStrategy[float] | None,
+    corners: bool,
+) -> Gridworld:
     n_rows = draw(st.integers(max(min_rows, 2) if max_cols == 1 else min_rows, max_rows))
     n_cols = draw(st.integers(max(min_cols, 2) if n_rows == 1 else min_cols, max_cols))
     grid = draw(
