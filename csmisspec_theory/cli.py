@@ -191,10 +191,10 @@ def reproduce(
 @_user_errors
 def verify() -> None:
     """Run every machine-checked proof in proofs/ and print a summary table."""
+    import importlib
+
     from rich.console import Console
     from rich.table import Table
-
-    import importlib
 
     # proofs/ ships as csmisspec_theory.proofs (pyproject maps the folder), outside the
     # package's source tree, hence the dynamic import.

@@ -135,10 +135,12 @@ class Prior:
                 )
             if np.any(raw < 0):
                 raise InvalidArgumentError("weights must be non-negative")
-            total = math.fsum(raw.tolist())
-            if total <= 0:
+            top = float(raw.max())
+            if top <= 0:
                 raise InvalidArgumentError("weights must have a positive sum")
-            w = raw / total
+            with np.errstate(under="ignore"):
+                scaled = raw / top  # scale first: the sum of weights near 1e308 overflows
+                w = scaled / math.fsum(scaled.tolist())
         self._thetas: FloatArray = _readonly(grid)
         self._weights: FloatArray = _readonly(w)
 
@@ -259,21 +261,28 @@ def linear_rewards(thetas: npt.ArrayLike, features: npt.ArrayLike) -> FloatArray
             f"thetas (K, d) and features (n, d) must share d; got {t.shape} and {f.shape}"
         )
     out = np.zeros((t.shape[0], f.shape[0]), dtype=np.float64)
-    for j in range(t.shape[1]):
-        out = out + t[:, j, None] * f[None, :, j]
+    try:
+        with np.errstate(over="raise", invalid="raise", under="ignore"):
+            for j in range(t.shape[1]):
+                out = out + t[:, j, None] * f[None, :, j]
+    except FloatingPointError:
+        raise InvalidArgumentError(
+            "θ·φ overflows float64 (or is inf − inf); rescale the parameters or features"
+        ) from None
     return out
 
 
 def _entropies(probs: FloatArray) -> FloatArray:
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
         terms = np.where(probs > 0, probs * np.log(np.where(probs > 0, probs, 1.0)), 0.0)
     return -_row_sum(terms)
 
 
 def _means(probs: FloatArray, thetas: FloatArray) -> FloatArray:
     out = np.zeros((probs.shape[0], thetas.shape[1]), dtype=np.float64)
-    for k in range(thetas.shape[0]):
-        out = out + probs[:, k, None] * thetas[None, k, :]
+    with np.errstate(under="ignore"):  # a subnormal probability times θ may underflow to 0
+        for k in range(thetas.shape[0]):
+            out = out + probs[:, k, None] * thetas[None, k, :]
     return out
 
 
@@ -479,8 +488,8 @@ def _boltzmann_chunk(
 ) -> FloatArray:
     """Posterior rows for finite ``beta > 0`` (log-sum-exp over each set, then over K)."""
     try:
-        with np.errstate(over="raise", invalid="raise"):
-            x = beta * rewards  # (K, n)
+        with np.errstate(over="raise", invalid="raise", under="ignore"):
+            x = beta * rewards  # (K, n); underflow to 0 (tiny beta) is harmless
     except FloatingPointError:
         raise InvalidArgumentError(
             f"beta * reward overflows float64 (beta={beta}); rescale the rewards or beta"
@@ -501,7 +510,7 @@ def _boltzmann_chunk(
         lp = loglik + logw[None, :]
         lp_top = lp.max(axis=1, keepdims=True)
         unnorm = np.exp(lp - lp_top)
-    probs: FloatArray = unnorm / _row_sum(unnorm)[:, None]
+        probs: FloatArray = unnorm / _row_sum(unnorm)[:, None]
     return probs
 
 
@@ -524,5 +533,6 @@ def _argmax_chunk(
             f"case {bad}: with beta = inf the chosen element maximises the reward of no "
             "parameter with prior mass, so the observation is impossible under the model"
         )
-    probs: FloatArray = unnorm / total[:, None]
+    with np.errstate(under="ignore"):
+        probs: FloatArray = unnorm / total[:, None]
     return probs

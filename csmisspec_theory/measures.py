@@ -58,6 +58,11 @@ def true_return(theta_star: npt.ArrayLike, plan_features: npt.ArrayLike) -> floa
     """
     t = np.asarray(theta_star, dtype=np.float64).reshape(1, -1)
     f = np.asarray(plan_features, dtype=np.float64).reshape(1, -1)
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(f))):
+        raise InvalidArgumentError(
+            "theta_star and the plan's features must be finite; got "
+            f"{t[0].tolist()} and {f[0].tolist()}"
+        )
     return float(linear_rewards(t, f)[0, 0])
 
 

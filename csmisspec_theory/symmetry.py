@@ -46,7 +46,9 @@ class SymmetricDistribution(Generic[T]):
             hashable choices). Sets are compared as sets: ``(a, b)`` and ``(b, a)`` are one set.
         weights: Non-negative weights, one per pair; uniform when ``None``. They are normalised.
             The swap of every pair with positive weight must be in the support with the same
-            weight (relative tolerance ``1e-12``; the two are then made exactly equal).
+            weight (relative tolerance ``1e-12``; the two are then made exactly equal, and the
+            swap is stored as the literal swap ``(C_y, C_x)`` of the first-listed pair, in that
+            pair's element order).
 
     Raises:
         InvalidArgumentError: For an empty support, a pair listed twice, weights of the wrong
@@ -98,11 +100,16 @@ class SymmetricDistribution(Generic[T]):
                     f"weight {w_swap!r}; use SymmetricDistribution.closure() to symmetrise"
                 )
             if j is not None and j > i:
-                w[i] = w[j] = 0.5 * (raw[i] + raw[j])
-        total = math.fsum(w.tolist())
-        if total <= 0:
+                # Make the two weights exactly equal (halves first: no overflow near 1e308),
+                # and store the swap as the literal swap of the first-listed orientation, so
+                # element order within a set cannot break exact cancellation.
+                w[i] = w[j] = 0.5 * raw[i] + 0.5 * raw[j]
+                pairs[j] = (p[1], p[0])
+        top = float(w.max())
+        if top <= 0:
             raise InvalidArgumentError("weights must have a positive sum")
-        normalised = w / total
+        scaled = w / top
+        normalised = scaled / math.fsum(scaled.tolist())
         normalised.setflags(write=False)
         object.__setattr__(self, "pairs", tuple(pairs))
         object.__setattr__(self, "weights", normalised)
