@@ -136,5 +136,7 @@ nav:
       - Symmetric distributions: reference/symmetry.md
       - Errors: reference/errors.md
       - Gridworld: reference/gridworld.md
+      - Sampling tuples: reference/sampling.md
+      - Reproduction: reference/reproduce.md
       - Hypothesis strategies: reference/strategies.md
   - Reproduction: reproduction/index.md

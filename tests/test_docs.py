@@ -34,6 +34,17 @@ def _missing_names(source: str) -> list[str]:
     return [name for name in used if not hasattr(cs, name)]
 
 
+def _printed_in_pages(example: Path) -> list[str]:
+    """The ``text`` blocks that pages mark as output of ``example``."""
+    marker = f"<!-- output of docs/examples/{example.name} -->"
+    blocks = []
+    for page in DOCS.rglob("*.md"):
+        text = page.read_text(encoding="utf-8")
+        for match in re.finditer(re.escape(marker) + r"\n```text\n(.*?)```", text, flags=re.S):
+            blocks.append(match.group(1))
+    return blocks
+
+
 @pytest.mark.parametrize("example", EXAMPLES, ids=lambda p: p.name)
 def test_example_runs(example: Path, tmp_path: Path) -> None:
     missing = _missing_names(example.read_text(encoding="utf-8"))
@@ -51,6 +62,15 @@ def test_example_runs(example: Path, tmp_path: Path) -> None:
     )
     assert done.returncode == 0, f"{example.name} failed:\n{done.stdout}\n{done.stderr}"
     assert done.stdout.strip(), f"{example.name} printed nothing"
+    # Output shown in the pages is what the example prints (each line, in order).
+    printed = done.stdout.splitlines()
+    for block in _printed_in_pages(example):
+        lines = iter(printed)
+        for shown in block.splitlines():
+            assert any(line == shown for line in lines), (
+                f"the docs show {shown!r} as output of {example.name}, which printed:\n"
+                + done.stdout
+            )
 
 
 def test_examples_exist() -> None:
@@ -64,8 +84,12 @@ def _reference_modules() -> list[str]:
 
 def test_every_public_name_is_in_the_reference() -> None:
     documented: set[str] = set()
-    for module_name in _reference_modules():
-        module = importlib.import_module(module_name)
+    for target in _reference_modules():
+        try:
+            module = importlib.import_module(target)
+        except ModuleNotFoundError:  # an object: ``::: package.module.NAME``
+            documented.add(target.rsplit(".", 1)[-1])
+            continue
         documented.update(getattr(module, "__all__", ()))
     missing = sorted(set(cs.__all__) - documented - {"__version__"})
     assert not missing, f"public names without a reference entry: {missing}"
@@ -79,4 +103,5 @@ def test_every_snippet_exists() -> None:
         ):
             if "/generated/" in target:
                 continue  # written at build time by docs/hooks/reproduction.py
-            assert (ROOT / target).is_file(), f"{page.relative_to(ROOT)} includes {target}"
+            path = target.split(":", 1)[0]  # "file.py:section" includes a section
+            assert (ROOT / path).is_file(), f"{page.relative_to(ROOT)} includes {target}"

@@ -1,8 +1,9 @@
 """MkDocs hooks: generated reproduction outputs and the proof write-ups.
 
 * ``on_pre_build``: the Reproduction page snippet-includes ``docs/reproduction/generated/``
-  (``summary.md``, ``claims.md``, ``figures.md`` and the ``fig_*.png`` they show). When those
-  files are missing (a fresh clone), this hook fills the folder by running
+  (``_summary.md`` and ``_claims.md``, which are ``summary.md`` and ``claims.md`` without their
+  titles and with headings one level down, ``figures.md`` and the ``fig_*.png`` it shows).
+  When those files are missing (a fresh clone), this hook fills the folder by running
   ``csmisspec reproduce`` (arguments from ``CSMISSPEC_DOCS_REPRODUCE_ARGS``, default
   ``--smoke``), so a plain ``mkdocs build --strict`` always builds from generated numbers. If
   the installed package has no ``reproduce`` command yet, it writes a notice instead; if the
@@ -143,6 +144,18 @@ def run_tutorial_example(out: Path = TUTORIAL_GENERATED) -> None:
     )
 
 
+def _nest(out: Path) -> None:
+    """Write ``_NAME.md`` for each required file: without its title, headings one level down.
+
+    The Reproduction page includes these under its own ``##`` sections.
+    """
+    for name in REQUIRED:
+        text = (out / name).read_text(encoding="utf-8")
+        text = re.sub(r"\A\s*# [^\n]*\n", "", text)
+        text = re.sub(r"^(#{1,5}) ", r"#\1 ", text, flags=re.MULTILINE)
+        _write(out / f"_{name}", text)
+
+
 def on_pre_build(config: Any) -> None:
     """Make sure the generated files exist before MkDocs collects the files."""
     if not (TUTORIAL_GENERATED / "gridworld_tuple.png").is_file():
@@ -152,6 +165,7 @@ def on_pre_build(config: Any) -> None:
         GENERATED.mkdir(parents=True, exist_ok=True)
         _write(GENERATED / "summary.md", _NOTICE.format(what="summary tables"))
         _write(GENERATED / "claims.md", _NOTICE.format(what="claim checks"))
+    _nest(GENERATED)
     _write_figures_index(GENERATED)
 
 
