@@ -96,7 +96,7 @@ def _write_figures_index(out: Path) -> None:
         title = fig.stem.removeprefix("fig_").replace("_", " ")
         lines += [
             "<figure markdown>",
-            f"  ![{title}](generated/{fig.name}){{ loading=lazy }}",
+            f"  ![{title}](generated/{fig.name})",
             f"  <figcaption>{title} (<code>{fig.name}</code>)</figcaption>",
             "</figure>",
             "",
@@ -147,11 +147,16 @@ def run_tutorial_example(out: Path = TUTORIAL_GENERATED) -> None:
 def _nest(out: Path) -> None:
     """Write ``_NAME.md`` for each required file: without its title, headings one level down.
 
+    The summary's own claims table is left out (``claims.md`` has it, with the details).
+
     The Reproduction page includes these under its own ``##`` sections.
     """
     for name in REQUIRED:
         text = (out / name).read_text(encoding="utf-8")
         text = re.sub(r"\A\s*# [^\n]*\n", "", text)
+        if name == "summary.md":
+            # The claims table is shown once, from claims.md, in its own section.
+            text = re.sub(r"^## Claims\b.*?(?=^## |\Z)", "", text, flags=re.MULTILINE | re.DOTALL)
         text = re.sub(r"^(#{1,5}) ", r"#\1 ", text, flags=re.MULTILINE)
         _write(out / f"_{name}", text)
 
@@ -181,8 +186,10 @@ def _proof_block(match: re.Match[str]) -> str:
     if not path.is_file():
         return f"*The write-up of this proof is `proofs/{name}.md` in the repository; {checked}.*"
     body = path.read_text(encoding="utf-8")
-    # Demote headings so the write-up nests under the page's own sections.
-    body = re.sub(r"^(#{1,5}) ", r"\1## ", body, flags=re.MULTILINE)
+    # Headings become bold paragraphs: the write-up sits in a collapsed block and must not add
+    # entries to the page's table of contents; its title line is the block's title.
+    body = re.sub(r"\A\s*# [^\n]*\n", "", body)
+    body = re.sub(r"^#{1,6} +(.+?) *#*$", r"**\1**", body, flags=re.MULTILINE)
     indented = "\n".join(("    " + line) if line.strip() else "" for line in body.splitlines())
     title = f"Proof write-up: proofs/{name}.md"
     return f'{checked[0].upper()}{checked[1:]}.\n\n??? abstract "{title}"\n\n{indented}\n'
