@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -23,6 +24,12 @@ from csmisspec_theory.gridworld import (
 )
 from csmisspec_theory.inference import circle_prior, default_theta_star
 from csmisspec_theory.strategies._grid import gridworlds
+
+
+@functools.cache
+def paper_setup(i: int) -> tuple[Gridworld, list]:
+    world = paper_gridworlds()[i]
+    return world, master_choice_set(world, circle_prior(72))
 
 
 def same(a: PairEvaluation, b: PairEvaluation) -> None:
@@ -127,10 +134,9 @@ def test_swap_negates_regret_and_entropy_change_exactly(
 
 @given(st.data())
 def test_batching_never_changes_a_row(data: st.DataObject) -> None:
-    world = paper_gridworlds()[data.draw(st.integers(0, 3))]
+    world, master = paper_setup(data.draw(st.integers(0, 3)))
     prior = circle_prior(72)
     ts = default_theta_star()
-    master = master_choice_set(world, prior)
     n = len(master)
     values = [t.return_under(ts) for t in master]
     pairs = []

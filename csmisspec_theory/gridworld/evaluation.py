@@ -26,7 +26,13 @@ from csmisspec_theory.choices import Classification, classify
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
 from csmisspec_theory.gridworld.planning import Trajectory, _thetas, optimal_trajectories
 from csmisspec_theory.gridworld.world import Gridworld
-from csmisspec_theory.inference import Belief, Prior, linear_rewards, posterior_batch
+from csmisspec_theory.inference import (
+    Belief,
+    BeliefBatch,
+    Prior,
+    linear_rewards,
+    posterior_batch,
+)
 
 __all__ = ["EVALUATION_TOL", "PairEvaluation", "evaluate_pair", "evaluate_pairs"]
 
@@ -233,9 +239,18 @@ def evaluate_pairs(
     for p in range(count):
         members[p, masks_h[p]] = True
         members[count + p, masks_r[p]] = True
-    beliefs = posterior_batch(features, members, np.array(chosen_h + chosen_r), pr, beta)
-    entropies = beliefs.entropies()
-    means = beliefs.means()
+    chosen = np.array(chosen_h + chosen_r, dtype=np.intp)
+    # Identical (set, chosen) cases are computed once: rows of a posterior batch do not depend
+    # on the other rows, so this changes the cost, never a bit of the result.
+    cases = np.concatenate([members, chosen[:, None] == np.arange(n)[None, :]], axis=1)
+    _, first, case_of = np.unique(cases, axis=0, return_index=True, return_inverse=True)
+    case_of = case_of.reshape(-1)
+    unique = posterior_batch(features, members[first], chosen[first], pr, beta)
+    probs = unique.probs[case_of]
+    probs.setflags(write=False)
+    beliefs = BeliefBatch(probs, unique.thetas)
+    entropies = unique.entropies()[case_of]
+    means = unique.means()[case_of]
     distinct, inverse = np.unique(means, axis=0, return_inverse=True)
     inverse = inverse.reshape(-1)
     plans = optimal_trajectories(w, distinct, chunk_size=chunk_size)

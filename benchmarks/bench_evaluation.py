@@ -1,0 +1,50 @@
+"""Throughput of evaluate_pairs on a paper world: random non-DETECTABLE tuples.
+
+Run: .venv/bin/python benchmarks/bench_evaluation.py
+Tuples are drawn from the master set of K = 72 (paper setting) and of a K = 720 prior, with
+C_H a random subset and C_R a random subset that contains the human's choice.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from csmisspec_theory.gridworld import evaluate_pairs, master_choice_set, paper_gridworlds
+from csmisspec_theory.inference import circle_prior, default_theta_star
+
+
+def random_pairs(master, theta_star, count, rng):
+    values = np.array([t.return_under(theta_star) for t in master])
+    n = len(master)
+    pairs = []
+    while len(pairs) < count:
+        human = rng.random(n) < 0.5
+        if not human.any():
+            continue
+        robot = rng.random(n) < 0.5
+        robot[np.flatnonzero(human)[np.argmax(values[human])]] = True
+        pairs.append((robot, human))
+    return pairs
+
+
+def main() -> None:
+    world = paper_gridworlds()[0]
+    prior = circle_prior()
+    theta_star = default_theta_star()
+    for k in (72, 720, 7200):
+        master = master_choice_set(world, circle_prior(k))
+        pairs = random_pairs(master, theta_star, 20000, np.random.default_rng(0))
+        evaluate_pairs(world, master, pairs[:100], theta_star, prior)
+        start = time.perf_counter()
+        evaluate_pairs(world, master, pairs, theta_star, prior)
+        seconds = time.perf_counter() - start
+        print(
+            f"master of K = {k:5d} ({len(master):2d} trajectories): {len(pairs)} pairs in "
+            f"{seconds:.2f} s = {len(pairs) / seconds:,.0f} pairs/s"
+        )
+
+
+if __name__ == "__main__":
+    main()
