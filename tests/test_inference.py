@@ -280,7 +280,8 @@ def test_huge_beta_and_huge_rewards_equal_the_limit(problem, beta, scale) -> Non
 
 @given(
     problems(value=1e6),
-    st.one_of(st.floats(0, 1e6), st.sampled_from([1e6, 1e5, 1.0])),
+    # No subnormal β here: see test_underflow_tiny_beta_is_not_reported_as_overflow.
+    st.one_of(st.just(0.0), st.floats(1e-3, 1e6), st.sampled_from([1e6, 1e5, 1.0])),
 )
 def test_no_overflow_or_nan_for_large_beta_and_rewards(problem, beta) -> None:
     features, chosen, prior = problem
