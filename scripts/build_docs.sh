@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Build the documentation site into site/ from freshly generated outputs.
 #   1. runs `csmisspec reproduce` into docs/reproduction/generated/ (options from
-#      CSMISSPEC_DOCS_REPRODUCE_ARGS; default --smoke, seconds; "" for the paper's full run),
+#      CSMISSPEC_DOCS_REPRODUCE_ARGS; default none: the paper's full setting, seconds),
 #   2. reruns the tutorial's gridworld example into docs/tutorial/generated/,
 #   3. mkdocs build --strict.
 # Open site/index.html afterwards: it works from the file system, with no network.
@@ -16,7 +16,7 @@ import importlib.util, os, sys
 spec = importlib.util.spec_from_file_location("hook", "docs/hooks/reproduction.py")
 hook = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(hook)
-if not hook.generate(args=os.environ.get("CSMISSPEC_DOCS_REPRODUCE_ARGS", "--smoke")):
+if not hook.generate(args=os.environ.get("CSMISSPEC_DOCS_REPRODUCE_ARGS", "")):
     sys.exit("build_docs.sh: this package has no `csmisspec reproduce` command")
 hook.run_tutorial_example()
 PYEOF

@@ -4,9 +4,9 @@
   (``_summary.md`` and ``_claims.md``, which are ``summary.md`` and ``claims.md`` without their
   titles and with headings one level down, ``figures.md`` and the ``fig_*.png`` it shows).
   When those files are missing (a fresh clone), this hook fills the folder by running
-  ``csmisspec reproduce`` (arguments from ``CSMISSPEC_DOCS_REPRODUCE_ARGS``, default
-  ``--smoke``), so a plain ``mkdocs build --strict`` always builds from generated numbers. If
-  the installed package has no ``reproduce`` command yet, it writes a notice instead; if the
+  ``csmisspec reproduce`` (arguments from ``CSMISSPEC_DOCS_REPRODUCE_ARGS``, default none:
+  the paper's full setting, a few seconds), so a plain ``mkdocs build --strict`` always builds
+  from generated numbers. If the installed package has no ``reproduce`` command yet, it writes a notice instead; if the
   command exists and fails, the build fails. ``scripts/build_docs.sh`` always regenerates.
   ``figures.md`` is written here from the ``fig_*.png`` files unless the reproduction wrote one.
 * ``on_page_markdown``: a line ``<!-- proof: NAME -->`` is replaced by ``proofs/NAME.md`` (in a
@@ -58,7 +58,7 @@ def generate(out: Path = GENERATED, args: str | None = None) -> bool:
     if not _has_reproduce():
         return False
     extra = shlex.split(
-        args if args is not None else os.environ.get("CSMISSPEC_DOCS_REPRODUCE_ARGS", "--smoke")
+        args if args is not None else os.environ.get("CSMISSPEC_DOCS_REPRODUCE_ARGS", "")
     )
     out.mkdir(parents=True, exist_ok=True)
     cmd = [sys.executable, "-m", "csmisspec_theory.cli", "reproduce", "--out", str(out), *extra]
