@@ -6,8 +6,9 @@
   When those files are missing (a fresh clone), this hook fills the folder by running
   ``csmisspec reproduce`` (arguments from ``CSMISSPEC_DOCS_REPRODUCE_ARGS``, default none:
   the paper's full setting, a few seconds), so a plain ``mkdocs build --strict`` always builds
-  from generated numbers. If the installed package has no ``reproduce`` command yet, it writes a notice instead; if the
-  command exists and fails, the build fails. ``scripts/build_docs.sh`` always regenerates.
+  from generated numbers. If the installed package has no ``reproduce`` command yet, it writes
+  a notice instead; if the command exists and fails, the build fails.
+  ``scripts/build_docs.sh`` always regenerates.
   ``figures.md`` is written here from the ``fig_*.png`` files unless the reproduction wrote one.
 * ``on_page_markdown``: a line ``<!-- proof: NAME -->`` is replaced by ``proofs/NAME.md`` (in a
   collapsible block) when that write-up exists, otherwise by a pointer to the repository file.
