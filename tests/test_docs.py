@@ -16,6 +16,7 @@ import os
 import re
 import subprocess
 import sys
+import types
 from pathlib import Path
 
 import pytest
@@ -91,6 +92,15 @@ def test_every_public_name_is_in_the_reference() -> None:
             documented.add(target.rsplit(".", 1)[-1])
             continue
         documented.update(getattr(module, "__all__", ()))
+        # mkdocstrings also renders the module's own public attributes (e.g. constants that are
+        # not in its __all__); objects imported from elsewhere are not rendered there.
+        documented.update(
+            name
+            for name, value in vars(module).items()
+            if not name.startswith("_")
+            and not isinstance(value, types.ModuleType)
+            and getattr(value, "__module__", target) == target
+        )
     missing = sorted(set(cs.__all__) - documented - {"__version__"})
     assert not missing, f"public names without a reference entry: {missing}"
 
