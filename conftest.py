@@ -35,6 +35,11 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 @pytest.fixture(autouse=True)
 def _numpy_errors_raise() -> Iterator[None]:
-    """Every numpy floating-point error (overflow, invalid, divide by zero) raises in tests."""
-    with np.errstate(all="raise"):
+    """Numpy floating-point errors (overflow, invalid, divide by zero) raise in tests.
+
+    Underflow to zero or a subnormal is not an error in any computation here (log-sum-exp
+    relies on it, and numpy's own ``assert_allclose`` multiplies tolerances by tiny values), so
+    it is left quiet.
+    """
+    with np.errstate(all="raise", under="ignore"):
         yield

@@ -54,7 +54,7 @@ ARGMAX_TOL = 1e-9
 """Values within this of the maximum count as maximisers (``β = +inf`` and the planner)."""
 
 # Bytes of the largest (chunk, K, n) temporary that posterior_batch allocates.
-_CHUNK_BYTES = 32 * 2**20
+_CHUNK_BYTES = 2**20
 
 
 def _float_array(value: Any, name: str, ndim: int) -> FloatArray:

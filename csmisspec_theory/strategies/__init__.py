@@ -26,12 +26,16 @@ from csmisspec_theory.strategies._formal import (
     priors,
     rewards,
 )
+from csmisspec_theory.strategies._grid import gridworlds, lava_grids, lava_values
 
 __all__ = [
     "ChoiceSetPair",
     "choice_set_pairs",
     "choice_sets",
     "feature_matrices",
+    "gridworlds",
+    "lava_grids",
+    "lava_values",
     "priors",
     "rewards",
 ]
