@@ -91,20 +91,19 @@ def check_true(name: str, method: str, passed: bool, detail: str) -> Check:
 def nonnegative_certificate(
     expr: sp.Expr, variables: Sequence[sp.Symbol], *, strict: bool = False
 ) -> tuple[bool, str]:
-    """Certify ``expr >= 0`` on the non-negative orthant (``expr > 0`` on the positive one).
+    """Certify ``expr >= 0`` (``expr > 0`` when ``strict``) wherever every variable is positive.
 
     The expression is brought to one fraction with `sympy.together`; numerator and denominator
     are expanded into polynomials in ``variables``. If every coefficient of both is a
-    non-negative number, and the denominator's constant term is positive, the expression is a
-    ratio of polynomials that are non-negative (the denominator strictly positive) on the
-    non-negative orthant, hence itself non-negative there. The certificate is sufficient, not
-    necessary: ``False`` means "not certified", never "negative". With ``strict`` the numerator
-    must moreover be a non-zero polynomial: one with non-negative coefficients is then strictly
-    positive wherever every variable is.
+    non-negative number and the denominator is not the zero polynomial, then on the open
+    positive orthant the denominator is strictly positive and the numerator non-negative, so the
+    expression is non-negative; with ``strict`` the numerator must also be non-zero, hence
+    strictly positive there. The certificate is sufficient, not necessary: ``False`` means "not
+    certified", never "negative".
 
     Args:
         expr: A rational function of ``variables`` (other symbols must not occur).
-        variables: The symbols ranging over ``[0, ∞)`` (``(0, ∞)`` when ``strict``).
+        variables: The symbols ranging over ``(0, ∞)``.
         strict: Certify strict positivity.
 
     Returns:
@@ -116,16 +115,15 @@ def nonnegative_certificate(
     coeffs_ok = all(
         c.is_number and c.is_nonnegative for c in (*num_poly.coeffs(), *den_poly.coeffs())
     )
-    const = den_poly.coeff_monomial(1)
-    den_ok = bool(const.is_number and const.is_positive)
+    den_ok = not den_poly.is_zero
+    num_ok = not num_poly.is_zero or not strict
     detail = (
         f"numerator: {len(num_poly.terms())} terms, denominator: {len(den_poly.terms())} terms, "
-        f"all coefficients >= 0: {coeffs_ok}, denominator constant term: {const}"
+        f"all coefficients >= 0: {coeffs_ok}"
     )
-    nonzero = not num_poly.is_zero
     if strict:
-        detail += f", numerator non-zero: {nonzero}"
-    return bool(coeffs_ok and den_ok and (nonzero or not strict)), detail
+        detail += f", numerator non-zero: {not num_poly.is_zero}"
+    return bool(coeffs_ok and den_ok and num_ok), detail
 
 
 def check_nonnegative(
@@ -136,7 +134,7 @@ def check_nonnegative(
     strict: bool = False,
     method: str | None = None,
 ) -> Check:
-    """A `Check` that ``expr >= 0`` (``> 0`` when ``strict``): see `nonnegative_certificate`."""
+    """A `Check` that ``expr >= 0`` (``> 0`` if ``strict``) for positive variables (see above)."""
     ok, detail = nonnegative_certificate(expr, variables, strict=strict)
     return Check(name, method or "together + non-negative-coefficient certificate", ok, detail)
 
