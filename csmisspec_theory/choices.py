@@ -46,7 +46,7 @@ class MisspecificationClass(enum.Enum):
     (``1``: ``C_R ⊊ C_H``; ``2``: ``C_R ⊋ C_H``; ``3``: intersecting). ``B1`` cannot occur.
     ``EXACT`` means no misspecification (``C_R = C_H``); ``DETECTABLE`` means the human's
     choice is not in ``C_R``, so the robot sees an "impossible" choice; ``UNCLASSIFIED`` is a
-    sub-optimal explicit human choice with the optimum only in ``C_H \\ C_R`` (no cell of
+    sub-optimal explicit human choice with the optimum only in ``C_H \ C_R`` (no cell of
     Table 1).
 
     ``str(m)`` is the code, e.g. ``"A1"``.
@@ -123,7 +123,7 @@ class Classification(Generic[T]):
         relation: How ``C_R`` relates to ``C_H``.
         optimum: Where ``v*`` is attained.
         best: One optimal element: the first attaining ``v*`` in ``C_R ∩ C_H``, else in
-            ``C_R \\ C_H``, else in ``C_H \\ C_R``, each in the order of ``C_R`` then ``C_H``.
+            ``C_R \ C_H``, else in ``C_H \ C_R``, each in the order of ``C_R`` then ``C_H``.
         human_choice: The human's choice ``c_H`` (given, or the optimal human's).
         v_star: The optimal value ``max v`` over ``C_R ∪ C_H``.
     """
@@ -156,7 +156,7 @@ def as_choice_set(choices: Iterable[T], name: str = "choice set") -> tuple[T, ..
             order is not the caller's), or a choice is unhashable.
         InvalidArgumentError: If the collection is empty or holds a choice twice.
 
-    Example:
+    Examples:
         >>> as_choice_set(["a", "b"])
         ('a', 'b')
     """
@@ -236,7 +236,7 @@ def relation(robot: Iterable[T], human: Iterable[T]) -> Relation:
     Returns:
         The :class:`Relation` of ``C_R`` to ``C_H``.
 
-    Example:
+    Examples:
         >>> relation(["a"], ["a", "b"])
         <Relation.SUBSET: 'SUBSET'>
     """
@@ -288,7 +288,7 @@ def optimal_choice(
         InvalidArgumentError: If ``human`` is empty or has duplicates, a reward is not finite,
             or ``tol`` is negative or NaN.
 
-    Example:
+    Examples:
         >>> optimal_choice(["x", "y", "z"], {"x": 1.0, "y": 2.0, "z": 2.0}, prefer=["z"])
         'z'
     """
@@ -344,7 +344,7 @@ def classify(
         relation's digit; else ``UNCLASSIFIED``. ``B1`` cannot occur: ``C_R ⊊ C_H`` leaves
         ``C_R \ C_H`` empty.
 
-    Example:
+    Examples:
         The paper's supermarket: the human only notices the flashy pack, the robot assumes
         both packs were considered.
 

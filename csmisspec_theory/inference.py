@@ -110,7 +110,7 @@ class Prior:
         InvalidArgumentError: For a grid that is not ``(K, d)`` with ``K, d ≥ 1``, non-finite
             values, weights of the wrong shape, negative weights or weights summing to zero.
 
-    Example:
+    Examples:
         >>> p = Prior([[1.0, 0.0], [0.0, 1.0]], weights=[1, 3])
         >>> p.weights.tolist()
         [0.25, 0.75]
@@ -192,7 +192,7 @@ def circle_prior(k: int = 72, w_goal: float = 2.0) -> Prior:
         The paper writes "the circle where ``w_lava + w_alive = 1``"; a circle needs
         ``w_lava² + w_alive² = 1``, which is what we use.
 
-    Example:
+    Examples:
         >>> circle_prior(4).thetas.round(12).tolist()
         [[1.0, 2.0, 0.0], [0.0, 2.0, 1.0], [-1.0, 2.0, 0.0], [-0.0, 2.0, -1.0]]
     """
@@ -217,7 +217,7 @@ def default_theta_star_index(k: int = 72) -> int:
 
     ``⌊5K/8 + ½⌋ mod K`` (halves rounded up); 45 for ``K = 72``.
 
-    Example:
+    Examples:
         >>> default_theta_star_index(72)
         45
     """
@@ -230,7 +230,7 @@ def default_theta_star(k: int = 72, w_goal: float = 2.0) -> FloatArray:
 
     The grid point of :func:`circle_prior` nearest 225°, ``(−√½, 2, −√½)`` for ``K = 72``.
 
-    Example:
+    Examples:
         >>> default_theta_star().round(6).tolist()
         [-0.707107, 2.0, -0.707107]
     """
@@ -250,7 +250,7 @@ def linear_rewards(thetas: npt.ArrayLike, features: npt.ArrayLike) -> FloatArray
     Returns:
         Rewards, shape ``(K, n)``.
 
-    Example:
+    Examples:
         >>> linear_rewards([[1.0, 2.0]], [[1.0, 1.0], [0.0, 3.0]]).tolist()
         [[3.0, 6.0]]
     """
@@ -366,7 +366,7 @@ def posterior(features: npt.ArrayLike, chosen: int, prior: Prior, beta: float = 
         ImpossibleObservationError: With ``beta = inf``, when no parameter with prior mass makes
             the chosen element a maximiser.
 
-    Example:
+    Examples:
         Two options, the second chosen, a prior over "likes feature" and "dislikes feature":
 
         >>> prior = Prior([[1.0], [-1.0]])
@@ -424,7 +424,7 @@ def posterior_batch(
     Notes:
         Memory is bounded by processing the cases in chunks; time is ``O(P·K·n)``.
 
-    Example:
+    Examples:
         >>> prior = Prior([[1.0], [-1.0]])
         >>> F = [[0.0], [1.0], [2.0]]
         >>> masks = [[True, True, False], [True, True, True]]

@@ -39,7 +39,7 @@ def entropy_change(belief_h: Belief, belief_r: Belief) -> float:
     Returns:
         ``ΔH``; positive means the misspecified robot is more confident (overconfident).
 
-    Example:
+    Examples:
         >>> from csmisspec_theory.inference import Prior, posterior
         >>> prior = Prior([[1.0], [-1.0]])
         >>> b_h = posterior([[0.0], [1.0]], 1, prior)
@@ -52,7 +52,7 @@ def entropy_change(belief_h: Belief, belief_r: Belief) -> float:
 def true_return(theta_star: npt.ArrayLike, plan_features: npt.ArrayLike) -> float:
     """The return ``θ*·φ`` of a plan with feature vector ``φ`` (fixed summation order).
 
-    Example:
+    Examples:
         >>> true_return([1.0, -2.0], [3.0, 1.0])
         1.0
     """
@@ -84,7 +84,7 @@ def regret(
     Returns:
         The regret; negative when misspecification happens to help.
 
-    Example:
+    Examples:
         >>> from csmisspec_theory.inference import Prior, posterior
         >>> prior = Prior([[1.0], [-1.0]])
         >>> options = [[0.0], [1.0]]
@@ -107,7 +107,7 @@ def choice_planner(options: npt.ArrayLike) -> Planner:
         InvalidArgumentError: If ``options`` is not a non-empty ``(n, d)`` array of finite
             values.
 
-    Example:
+    Examples:
         >>> plan = choice_planner([[0.0, 1.0], [1.0, 0.0]])
         >>> plan(np.array([2.0, 1.0])).tolist()
         [1.0, 0.0]

@@ -242,9 +242,14 @@ def _fmt(x: Any, digits: int = 4) -> str:
     return str(x)
 
 
+def _cell(x: Any) -> str:
+    """A Markdown table cell: formatted, with ``|`` escaped."""
+    return _fmt(x).replace("|", "\\|")
+
+
 def _markdown(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     lines = ["| " + " | ".join(headers) + " |", "|" + "|".join(" --- " for _ in headers) + "|"]
-    lines += ["| " + " | ".join(_fmt(v) for v in row) + " |" for row in rows]
+    lines += ["| " + " | ".join(_cell(v) for v in row) + " |" for row in rows]
     return "\n".join(lines) + "\n"
 
 
@@ -798,7 +803,9 @@ def _claims_markdown(claims: dict[str, dict[str, Any]]) -> str:
             if not isinstance(c["n"], dict)
             else ", ".join(f"{k}: {v}" for k, v in c["n"].items())
         )
-        lines.append(f"| {cid} | {c['claim']} | {c['kind']} | {_fmt(c['holds'])} | {n} |")
+        lines.append(
+            f"| {cid} | {_cell(c['claim'])} | {c['kind']} | {_fmt(c['holds'])} | {_cell(n)} |"
+        )
     lines.append("")
     for cid, c in claims.items():
         lines.append(f"## {cid}: {c['claim']}\n")

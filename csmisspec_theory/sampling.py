@@ -184,7 +184,7 @@ def sample_tuples(
             why (too few choices, no strictly better choice, or fewer distinct tuples exist).
         InvalidArgumentError: For a bad class, size, tolerance or ``max_union``.
 
-    Example:
+    Examples:
         >>> rng = np.random.default_rng(0)
         >>> pairs = sample_tuples([3.0, 1.0, 2.0], "A1", 2, rng)
         >>> len(pairs), all(set(r) < set(h) for r, h in pairs)

@@ -55,7 +55,7 @@ class SymmetricDistribution(Generic[T]):
             length, negative or non-finite weights, a zero total, or a table that is not
             symmetric (the message names a pair whose swap has another weight).
 
-    Example:
+    Examples:
         >>> d = SymmetricDistribution([(("a",), ("a", "b")), (("a", "b"), ("a",))])
         >>> d.expectation(lambda x, y: len(y) - len(x))
         0.0
@@ -134,7 +134,7 @@ class SymmetricDistribution(Generic[T]):
         Each pair keeps half its weight and gives the other half to its swap (which is added
         to the support when missing).
 
-        Example:
+        Examples:
             >>> d = SymmetricDistribution.closure([(("a",), ("a", "b"))])
             >>> [(x, y) for x, y in d.pairs], d.weights.tolist()
             ([(('a',), ('a', 'b')), (('a', 'b'), ('a',))], [0.5, 0.5])
@@ -231,7 +231,7 @@ def symmetrized(sampler: PairSampler) -> PairSampler:
     Returns:
         A sampler ``rng -> (C_x, C_y)`` using the same ``rng`` for the swap.
 
-    Example:
+    Examples:
         >>> rng = np.random.default_rng(0)
         >>> s = symmetrized(lambda rng: (("a",), ("a", "b")))
         >>> sorted({s(rng) for _ in range(20)})

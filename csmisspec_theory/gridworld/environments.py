@@ -29,7 +29,7 @@ def paper_gridworlds() -> list[Gridworld]:
     Returns:
         Four new :class:`Gridworld` objects, the same on every call.
 
-    Example:
+    Examples:
         >>> worlds = paper_gridworlds()
         >>> [w.shape for w in worlds], worlds[0].start, worlds[0].goal, worlds[0].horizon
         ([(20, 20), (20, 20), (20, 20), (20, 20)], (0, 0), (19, 19), 35)
@@ -62,7 +62,7 @@ def goal_bias_gridworld() -> Gridworld:
     Returns:
         A new :class:`Gridworld`, the same on every call.
 
-    Example:
+    Examples:
         >>> world = goal_bias_gridworld()
         >>> world.shape, world.start, world.goal, world.horizon
         ((10, 10), (0, 0), (9, 9), 10)

@@ -174,7 +174,7 @@ def evaluate_pairs(
         UndefinedMeasureError: When a tuple is DETECTABLE (``c_H ∉ C_R``): ``B_R`` is
             undefined. The message names the pair.
 
-    Example:
+    Examples:
         >>> import numpy as np
         >>> from csmisspec_theory.inference import circle_prior, default_theta_star
         >>> from csmisspec_theory.gridworld import Gridworld, master_choice_set
@@ -314,7 +314,7 @@ def evaluate_pair(
         InvalidTypeError: For a wrong type of world, prior or set element.
         UndefinedMeasureError: When the tuple is DETECTABLE.
 
-    Example:
+    Examples:
         >>> import numpy as np
         >>> from csmisspec_theory.inference import circle_prior, default_theta_star
         >>> from csmisspec_theory.gridworld import Gridworld, master_choice_set

@@ -52,7 +52,7 @@ def generate_lava(
         InvalidArgumentError: For a non-positive size, a negative ``n_blobs`` or a range that
             is empty or out of bounds.
 
-    Example:
+    Examples:
         >>> lava = generate_lava((4, 6), rng=np.random.default_rng(0), clear=[(0, 0)])
         >>> lava.shape, float(lava[0, 0]), bool(((0 <= lava) & (lava <= 1)).all())
         ((4, 6), 0.0, True)
@@ -198,7 +198,7 @@ def save_lava(path: str | os.PathLike[str], lava: npt.ArrayLike) -> None:
         InvalidArgumentError: For an unknown suffix or an invalid lava grid.
         InvalidTypeError: For a non-numeric lava grid.
 
-    Example:
+    Examples:
         >>> import tempfile, pathlib
         >>> with tempfile.TemporaryDirectory() as tmp:
         ...     p = pathlib.Path(tmp) / "lava.csv"

@@ -339,7 +339,7 @@ def optimal_trajectories(
         InvalidTypeError: For a world that is not a :class:`Gridworld` or a bad ``chunk_size``.
         InvalidArgumentError: For parameters that are not a finite ``(M, 3)`` array.
 
-    Example:
+    Examples:
         >>> world = Gridworld(np.zeros((3, 3)), horizon=5)
         >>> a, b = optimal_trajectories(world, [[0.0, 2.0, -1.0], [0.0, 0.0, 1.0]])
         >>> a.cells, a.ends_at_goal
@@ -379,7 +379,7 @@ def optimal_trajectory(world: Gridworld, theta: npt.ArrayLike) -> Trajectory:
         InvalidTypeError: For a world that is not a :class:`Gridworld`.
         InvalidArgumentError: For parameters that are not a finite ``(3,)`` vector.
 
-    Example:
+    Examples:
         >>> world = Gridworld(np.zeros((2, 2)), horizon=3)
         >>> optimal_trajectory(world, [0.0, 1.0, -1.0]).cells
         ((0, 0), (1, 1))
@@ -407,7 +407,7 @@ def optimal_values(
         InvalidTypeError: For a world that is not a :class:`Gridworld` or a bad ``chunk_size``.
         InvalidArgumentError: For parameters that are not a finite ``(M, 3)`` array.
 
-    Example:
+    Examples:
         >>> world = Gridworld(np.zeros((2, 2)), horizon=3)
         >>> optimal_values(world, [[0.0, 1.0, -1.0], [0.0, 1.0, 1.0]]).tolist()
         [0.0, 4.0]
@@ -439,7 +439,7 @@ def rollout(world: Gridworld, actions: Iterable[int | str]) -> Trajectory:
         InvalidArgumentError: For an unknown action, actions after the goal is reached, more
             than ``horizon`` actions, or fewer than ``horizon`` without reaching the goal.
 
-    Example:
+    Examples:
         >>> world = Gridworld(np.zeros((2, 2)), horizon=3)
         >>> rollout(world, ["SE"]).cells
         ((0, 0), (1, 1))
@@ -490,7 +490,7 @@ def master_choice_set(
             not a :class:`~csmisspec_theory.inference.Prior`.
         InvalidArgumentError: For a prior whose dimension is not 3.
 
-    Example:
+    Examples:
         >>> from csmisspec_theory.inference import circle_prior
         >>> world = Gridworld(np.zeros((3, 3)), horizon=4)
         >>> [(t.length, t.ends_at_goal) for t in master_choice_set(world, circle_prior(8))]

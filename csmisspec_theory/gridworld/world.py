@@ -142,7 +142,7 @@ class Gridworld:
         InvalidArgumentError: For lava that is not 2-D, not finite or outside ``[0, 1]``, a
             horizon below 1, a start or goal outside the grid, or ``start == goal``.
 
-    Example:
+    Examples:
         >>> import numpy as np
         >>> world = Gridworld(np.zeros((2, 3)), horizon=4)
         >>> world.shape, world.start, world.goal

@@ -26,7 +26,7 @@ def _check_range(name: str, low: Any, high: Any, floor: int) -> None:
 def lava_values() -> st.SearchStrategy[float]:
     """Lava intensities in ``[0, 1]``: often exactly 0 or 1, sometimes dyadic, else any float.
 
-    Example:
+    Examples:
         >>> from hypothesis import given
         >>> @given(lava_values())
         ... def check(v):
@@ -104,7 +104,7 @@ def gridworlds(
         hypothesis.errors.InvalidArgument: For bad ranges, or sizes that only allow a
             ``1 × 1`` grid (start and goal must differ).
 
-    Example:
+    Examples:
         >>> from hypothesis import given
         >>> @given(gridworlds(max_rows=3, max_cols=3))
         ... def check(world):
