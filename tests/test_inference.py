@@ -566,11 +566,13 @@ def test_underflow_tiny_beta_is_not_reported_as_overflow() -> None:
 
 
 def test_underflow_tiny_features_give_a_posterior() -> None:
-    """``θ·φ = 1e-200 · 1e-200`` underflows to 0 in ``linear_rewards``; the reward is ~0."""
+    """``θ·φ = 1e-200 · 1e-200`` underflows to 0 in ``linear_rewards``; the reward is ~0.
+
+    Under both parameters the two options' rewards differ by at most 1e-200, so each
+    likelihood is ½ (to double precision) and the posterior is the uniform prior.
+    """
     b = cs.posterior([[1e-200], [0.0]], 0, cs.Prior([[1e-200], [1.0]]), 1.0)
-    np.testing.assert_allclose(
-        b.probs, [0.5 / (0.5 + _sigmoid(-1.0)), 1 - 0.5 / (0.5 + _sigmoid(-1.0))]
-    )
+    np.testing.assert_allclose(b.probs, [0.5, 0.5])
 
 
 def test_underflow_entropy_of_a_posterior_with_a_subnormal_probability() -> None:
