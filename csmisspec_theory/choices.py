@@ -18,16 +18,21 @@ from dataclasses import dataclass
 from numbers import Real
 from typing import Any, Generic, TypeVar
 
+import numpy as np
+import numpy.typing as npt
+
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, MissingRewardError
 
 __all__ = [
     "Classification",
     "Location",
+    "MaskClassification",
     "MisspecificationClass",
     "Relation",
     "Reward",
     "as_choice_set",
     "classify",
+    "classify_masks",
     "optimal_choice",
     "relation",
 ]
@@ -402,4 +407,140 @@ def classify(
         code = MisspecificationClass(letter + _DIGIT[rel])
     return Classification(
         code=code, relation=rel, optimum=optimum, best=best, human_choice=c_h, v_star=v_star
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class MaskClassification:
+    """The classification of many tuples over one master set, from :func:`classify_masks`.
+
+    Every array has one entry per tuple ``p``; indices are rows of the master set.
+
+    Attributes:
+        codes: Class names, shape ``(P,)`` (``"A1"`` … ``"DETECTABLE"``, ``"UNCLASSIFIED"``).
+        human_choice: Index of the optimal human's choice ``c_H``.
+        relation: Relation names (``"EQUAL"``, ``"SUBSET"``, …).
+        optimum: Location names (``"BOTH"``, ``"ROBOT_ONLY"``, ``"HUMAN_ONLY"``).
+        best: Index of the optimal element ``.best`` of :func:`classify`.
+        v_star: The optimal value over ``C_R ∪ C_H``.
+    """
+
+    codes: npt.NDArray[np.str_]
+    human_choice: npt.NDArray[np.intp]
+    relation: npt.NDArray[np.str_]
+    optimum: npt.NDArray[np.str_]
+    best: npt.NDArray[np.intp]
+    v_star: npt.NDArray[np.float64]
+
+    def __len__(self) -> int:
+        return int(self.codes.shape[0])
+
+    def classification(self, p: int, choices: Sequence[T]) -> Classification[T]:
+        """Tuple ``p`` as a :class:`Classification` over the master ``choices``."""
+        return Classification(
+            code=MisspecificationClass(str(self.codes[p])),
+            relation=Relation(str(self.relation[p])),
+            optimum=Location(str(self.optimum[p])),
+            best=choices[int(self.best[p])],
+            human_choice=choices[int(self.human_choice[p])],
+            v_star=float(self.v_star[p]),
+        )
+
+
+def classify_masks(
+    values: npt.ArrayLike, robot: npt.ArrayLike, human: npt.ArrayLike, *, tol: float = 0.0
+) -> MaskClassification:
+    """Classify many tuples at once, given as membership masks over a master set.
+
+    The vectorised equivalent of :func:`classify` with an optimal human and both sets listed in
+    master order (so "first in the order of ``C_H``" is "lowest index"): tuple ``p`` gets the
+    same code, relation, optimum, best element and human choice as
+    ``classify(C_R, C_H, values, tol=tol)`` with ``C_R``, ``C_H`` the rows of ``robot[p]`` and
+    ``human[p]`` in increasing order.
+
+    Args:
+        values: True rewards of the master set, shape ``(n,)``, finite.
+        robot: Masks of ``C_R``, shape ``(P, n)``, boolean, each row non-empty.
+        human: Masks of ``C_H``, shape ``(P, n)``, likewise.
+        tol: Tie tolerance ``≥ 0``.
+
+    Returns:
+        The :class:`MaskClassification`.
+
+    Raises:
+        InvalidArgumentError: For mismatched shapes, an empty set, non-finite values or a bad
+            ``tol``.
+
+    Examples:
+        >>> r = [[True, False, True]]
+        >>> h = [[True, True, False]]
+        >>> out = classify_masks([1.0, 0.0, 2.0], r, h)
+        >>> str(out.codes[0]), int(out.human_choice[0]), int(out.best[0])
+        ('B3', 0, 2)
+    """
+    t = _check_tol(tol)
+    try:
+        v = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidTypeError("values must be an array of real rewards") from None
+    if v.ndim != 1 or v.size == 0 or not np.all(np.isfinite(v)):
+        raise InvalidArgumentError(
+            f"values must be a non-empty 1-d array of finite rewards, got shape {v.shape}"
+        )
+    r = np.asarray(robot)
+    h = np.asarray(human)
+    if r.dtype != np.bool_ or h.dtype != np.bool_:
+        raise InvalidTypeError("robot and human must be boolean membership masks")
+    if r.shape != h.shape or r.ndim != 2 or r.shape[1] != v.size:
+        raise InvalidArgumentError(
+            f"robot and human masks must both have shape (P, {v.size}); got {r.shape}, {h.shape}"
+        )
+    if not (r.any(axis=1).all() and h.any(axis=1).all()):
+        raise InvalidArgumentError("every robot and human set must be non-empty")
+    vv = np.broadcast_to(v, r.shape)
+    rows = np.arange(r.shape[0])
+    max_h = np.where(h, vv, -np.inf).max(axis=1)
+    cand = h & (vv >= max_h[:, None] - t)
+    pref = cand & r
+    choice = np.where(pref.any(axis=1), pref.argmax(axis=1), cand.argmax(axis=1))
+    union = r | h
+    v_star = np.where(union, vv, -np.inf).max(axis=1)
+    attains = union & (vv >= v_star[:, None] - t)
+    in_both = attains & r & h
+    in_robot = attains & r & ~h
+    in_human = attains & ~r
+    both = in_both.any(axis=1)
+    robot_only = ~both & in_robot.any(axis=1)
+    optimum = np.where(both, "BOTH", np.where(robot_only, "ROBOT_ONLY", "HUMAN_ONLY"))
+    best = np.where(
+        both,
+        in_both.argmax(axis=1),
+        np.where(robot_only, in_robot.argmax(axis=1), in_human.argmax(axis=1)),
+    )
+    equal = (r == h).all(axis=1)
+    r_extra = (r & ~h).any(axis=1)
+    h_extra = (h & ~r).any(axis=1)
+    meet = (r & h).any(axis=1)
+    rel = np.where(
+        equal,
+        "EQUAL",
+        np.where(
+            ~r_extra,
+            "SUBSET",
+            np.where(~h_extra, "SUPERSET", np.where(meet, "INTERSECTING", "DISJOINT")),
+        ),
+    )
+    digit = np.where(rel == "SUBSET", "1", np.where(rel == "SUPERSET", "2", "3"))
+    letter = np.where(both, "A", "B")
+    codes = np.char.add(letter, digit).astype("<U12")
+    codes = np.where(optimum == "HUMAN_ONLY", "UNCLASSIFIED", codes)
+    codes = np.where(equal, "EXACT", codes)
+    codes = np.where(~r[rows, choice], "DETECTABLE", codes)
+    return MaskClassification(
+        codes=codes,
+        human_choice=choice.astype(np.intp),
+        relation=rel.astype("<U12"),
+        optimum=optimum.astype("<U12"),
+        best=best.astype(np.intp),
+        v_star=v_star,
     )

@@ -4,10 +4,11 @@ The functions here are the engine behind ``csmisspec reproduce`` and the scripts
 ``experiments/``. They evaluate many tuples ``⟨C_R, C_H⟩`` of one world at once:
 
 1. the master set ``C_M(x)`` and its feature matrix ``F`` ``(n, 3)``;
-2. the optimal human's choice of every tuple (:func:`~csmisspec_theory.sampling.classify_masks`,
+2. the optimal human's choice of every tuple (:func:`~csmisspec_theory.choices.classify_masks`,
    ``tol = 1e-9``);
-3. both beliefs of every tuple in two batched posterior calls over ``F``;
-4. one batched DP over the distinct mean parameters, and the true return of each plan.
+3. both beliefs of every tuple in one batched posterior call over ``F``;
+4. one batched DP over the distinct mean parameters, and the true return of each plan
+   (steps 2–4 are :func:`~csmisspec_theory.gridworld.evaluate_masks`).
 
 Posteriors and plans depend only on (set, chosen element), so a tuple and its swap are computed
 by exactly the same arithmetic and their regrets and entropy changes negate each other to the
@@ -18,29 +19,25 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.choices import PAPER_CLASSES, MisspecificationClass
+from csmisspec_theory.choices import PAPER_CLASSES, MisspecificationClass, classify_masks
 from csmisspec_theory.errors import InvalidArgumentError
 from csmisspec_theory.gridworld import Gridworld, Trajectory, master_choice_set
 from csmisspec_theory.gridworld import optimal_trajectories as _plans
+from csmisspec_theory.gridworld.evaluation import EvaluationBatch, evaluate_masks
 from csmisspec_theory.inference import Prior, linear_rewards, posterior_batch
-from csmisspec_theory.sampling import (
-    IndexPair,
-    classify_masks,
-    enumerate_pairs,
-    sample_class_tuples,
-)
+from csmisspec_theory.sampling import IndexPair, enumerate_pairs, sample_class_tuples
 
 __all__ = [
     "ExactSummary",
-    "TupleResults",
+    "RandomizedRun",
     "WorldSetup",
-    "evaluate_index_pairs",
+    "evaluate_setup",
     "exact_enumeration",
     "goal_bias_tuple",
     "run_randomized",
@@ -82,38 +79,6 @@ def setup_world(name: str, world: Gridworld, prior: Prior, theta_star: npt.Array
     return WorldSetup(name, world, master, feats, values, ts)
 
 
-@dataclass(frozen=True, eq=False)
-class TupleResults:
-    """Evaluation of many tuples of one world (arrays aligned on the tuples).
-
-    Attributes:
-        codes: Class of each tuple, ``(P,)`` strings.
-        human_choice: Index of ``c_H`` in the master set, ``(P,)``.
-        robot, human: Membership masks, ``(P, n)``.
-        entropy_h, entropy_r: ``H(B_H)`` and ``H(B_R)`` in nats.
-        entropy_change: ``ΔH = H(B_H) − H(B_R)``.
-        mean_h, mean_r: Mean parameters of the beliefs, ``(P, 3)``.
-        return_h, return_r: True returns of the plans for ``θ̄_H`` and ``θ̄_R``.
-        regret: ``return_h − return_r``.
-        probs_h, probs_r: The beliefs, ``(P, K)``.
-    """
-
-    codes: npt.NDArray[np.str_]
-    human_choice: npt.NDArray[np.intp]
-    robot: BoolArray
-    human: BoolArray
-    entropy_h: FloatArray
-    entropy_r: FloatArray
-    entropy_change: FloatArray
-    mean_h: FloatArray
-    mean_r: FloatArray
-    return_h: FloatArray
-    return_r: FloatArray
-    regret: FloatArray
-    probs_h: FloatArray = field(repr=False)
-    probs_r: FloatArray = field(repr=False)
-
-
 def _plan_returns(setup: WorldSetup, means: FloatArray) -> FloatArray:
     """True return of the optimal plan of each mean-parameter row (one batched DP)."""
     if means.shape[0] == 0:
@@ -126,7 +91,7 @@ def _plan_returns(setup: WorldSetup, means: FloatArray) -> FloatArray:
     return out
 
 
-def evaluate_index_pairs(
+def evaluate_setup(
     setup: WorldSetup,
     robot: BoolArray,
     human: BoolArray,
@@ -134,56 +99,12 @@ def evaluate_index_pairs(
     beta: float,
     *,
     keep_probs: bool = True,
-) -> TupleResults:
-    """Evaluate tuples given as membership masks over the master set (module docstring).
-
-    Args:
-        setup: The world and its master set.
-        robot: ``C_R`` masks, ``(P, n)``.
-        human: ``C_H`` masks, ``(P, n)``.
-        prior: The prior.
-        beta: Rationality.
-        keep_probs: Whether to keep the ``(P, K)`` beliefs (memory for large runs).
-
-    Returns:
-        The :class:`TupleResults`.
-
-    Raises:
-        UndefinedMeasureError: When a tuple is DETECTABLE (``B_R`` does not exist).
-    """
-    from csmisspec_theory.errors import UndefinedMeasureError
-
-    codes, choice = classify_masks(setup.values, robot, human, tol=1e-9)
-    bad = np.flatnonzero(codes == "DETECTABLE")
-    if bad.size:
-        raise UndefinedMeasureError(
-            f"tuple {int(bad[0])} is DETECTABLE: the human's choice is not in C_R, so the "
-            "robot's belief B_R is undefined"
-        )
-    b_h = posterior_batch(setup.features, human, choice, prior, beta)
-    b_r = posterior_batch(setup.features, robot, choice, prior, beta)
-    e_h, e_r = b_h.entropies(), b_r.entropies()
-    m_h, m_r = b_h.means(), b_r.means()
-    p = robot.shape[0]
-    rets = _plan_returns(setup, np.concatenate([m_h, m_r]))
-    ret_h, ret_r = rets[:p], rets[p:]
-    empty = np.zeros((0, prior.k))
-    return TupleResults(
-        codes=codes,
-        human_choice=choice,
-        robot=robot,
-        human=human,
-        entropy_h=e_h,
-        entropy_r=e_r,
-        entropy_change=e_h - e_r,
-        mean_h=m_h,
-        mean_r=m_r,
-        return_h=ret_h,
-        return_r=ret_r,
-        regret=ret_h - ret_r,
-        probs_h=b_h.probs if keep_probs else empty,
-        probs_r=b_r.probs if keep_probs else empty,
-    )
+) -> EvaluationBatch:
+    """Evaluate tuples given as masks over the setup's master set (``evaluate_masks``)."""
+    return evaluate_masks(
+        setup.world, setup.master, robot, human, setup.theta_star, prior, beta,
+        keep_probs=keep_probs,
+    )  # fmt: skip
 
 
 def _masks(pairs: Sequence[IndexPair], n: int) -> tuple[BoolArray, BoolArray]:
@@ -209,7 +130,7 @@ class RandomizedRun:
 
     setups: list[WorldSetup]
     pairs: list[dict[MisspecificationClass, list[IndexPair]]]
-    results: list[TupleResults]
+    results: list[EvaluationBatch]
     labels: list[list[MisspecificationClass]]
 
 
@@ -233,7 +154,7 @@ def run_randomized(
     if per_class < 1:
         raise InvalidArgumentError(f"per_class must be at least 1, got {per_class}")
     all_pairs: list[dict[MisspecificationClass, list[IndexPair]]] = []
-    results: list[TupleResults] = []
+    results: list[EvaluationBatch] = []
     labels: list[list[MisspecificationClass]] = []
     for setup in setups:
         drawn = sample_class_tuples(
@@ -242,7 +163,7 @@ def run_randomized(
         flat = [p for m in drawn for p in drawn[m]]
         lab = [m for m in drawn for _ in drawn[m]]
         r, h = _masks(flat, len(setup.master))
-        res = evaluate_index_pairs(setup, r, h, prior, beta, keep_probs=keep_probs)
+        res = evaluate_setup(setup, r, h, prior, beta, keep_probs=keep_probs)
         if not all(str(m) == c for m, c in zip(lab, res.codes, strict=True)):
             raise AssertionError("a sampled tuple does not have its class")  # internal invariant
         all_pairs.append(drawn)
@@ -332,7 +253,8 @@ def exact_enumeration(setup: WorldSetup, prior: Prior, beta: float, n: int) -> E
         setup.theta_star,
     )
     robot, human = enumerate_pairs(n)
-    codes, choice = classify_masks(sub.values, robot, human, tol=1e-9)
+    classified = classify_masks(sub.values, robot, human, tol=1e-9)
+    codes, choice = classified.codes, classified.human_choice
     k = 2**n - 1
     weights = 1 << np.arange(n, dtype=np.int64)
     r_id = robot.astype(np.int64) @ weights  # subset id 1 .. 2^n - 1

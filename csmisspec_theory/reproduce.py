@@ -41,14 +41,14 @@ from csmisspec_theory.errors import InvalidArgumentError
 from csmisspec_theory.experiment import (
     ExactSummary,
     RandomizedRun,
-    TupleResults,
     WorldSetup,
-    evaluate_index_pairs,
+    evaluate_setup,
     exact_enumeration,
     goal_bias_tuple,
     run_randomized,
     setup_world,
 )
+from csmisspec_theory.gridworld.evaluation import EvaluationBatch
 from csmisspec_theory.inference import (
     Prior,
     circle_prior,
@@ -318,7 +318,7 @@ def _pooled(run: RandomizedRun, attr: str, code: str) -> FloatArray:
     return np.concatenate(parts) if parts else np.zeros(0)
 
 
-def _worst_flags(setup: WorldSetup, res: TupleResults) -> npt.NDArray[np.bool_]:
+def _worst_flags(setup: WorldSetup, res: EvaluationBatch) -> npt.NDArray[np.bool_]:
     """Whether ``c_H`` is strictly the worst element of ``C_R`` (with ``|C_R| ≥ 2``)."""
     v = np.broadcast_to(setup.values, res.robot.shape)
     others = np.where(res.robot, v, np.inf)
@@ -416,7 +416,7 @@ def reproduce(
 
         t0 = time.perf_counter()
         g_robot, g_human = goal_bias_tuple(goal_setup)
-        goal = evaluate_index_pairs(goal_setup, g_robot, g_human, prior, config.beta)
+        goal = evaluate_setup(goal_setup, g_robot, g_human, prior, config.beta)
         step("goal bias", t0)
 
         t0 = time.perf_counter()
@@ -496,7 +496,7 @@ def _tables(
     config: ReproductionConfig,
     paper: RandomizedRun,
     large: RandomizedRun | None,
-    goal: TupleResults,
+    goal: EvaluationBatch,
     exact: Sequence[ExactSummary],
 ) -> dict[str, str]:
     files: dict[str, str] = {}
@@ -570,7 +570,7 @@ def _claims(
     config: ReproductionConfig,
     paper: RandomizedRun,
     large: RandomizedRun | None,
-    goal: TupleResults,
+    goal: EvaluationBatch,
     goal_setup: WorldSetup,
     exact: Sequence[ExactSummary],
     prior: Prior,
@@ -787,7 +787,7 @@ def _lookup_regrets(
     for i, (a, b) in enumerate(pairs):
         r[i, list(a)] = True
         h[i, list(b)] = True
-    res = evaluate_index_pairs(setup, r, h, prior, beta, keep_probs=False)
+    res = evaluate_setup(setup, r, h, prior, beta, keep_probs=False)
     return {(tuple(a), tuple(b)): float(res.regret[i]) for i, (a, b) in enumerate(pairs)}
 
 

@@ -37,7 +37,6 @@ from csmisspec_theory.errors import ImpossibleRequestError, InvalidArgumentError
 
 __all__ = [
     "IndexPair",
-    "classify_masks",
     "enumerate_pairs",
     "sample_class_tuples",
     "sample_tuples",
@@ -286,56 +285,6 @@ def sample_class_tuples(
     if M.A2 in codes and a2 == "mirror":
         out[M.A2] = [swap(p) for p in out[M.A1]]
     return {m: out[m] for m in codes}
-
-
-def classify_masks(
-    values: npt.ArrayLike, robot: npt.ArrayLike, human: npt.ArrayLike, *, tol: float = 1e-9
-) -> tuple[npt.NDArray[np.str_], npt.NDArray[np.intp]]:
-    """Classify many tuples at once, given as membership masks over a master set.
-
-    The vectorised equivalent of :func:`~csmisspec_theory.classify` with an optimal human and
-    both sets in master order (so "first in the order of ``C_H``" is "lowest index").
-
-    Args:
-        values: True rewards, shape ``(n,)``.
-        robot: Masks of ``C_R``, shape ``(P, n)``, boolean, each row non-empty.
-        human: Masks of ``C_H``, shape ``(P, n)``, likewise.
-        tol: Tie tolerance.
-
-    Returns:
-        ``(codes, human_choice)``: the class names, shape ``(P,)`` (``"A1"`` … ``"DETECTABLE"``),
-        and the index of the optimal human's choice, shape ``(P,)``.
-    """
-    v = _values(values)
-    r = np.asarray(robot, dtype=bool)
-    h = np.asarray(human, dtype=bool)
-    if r.shape != h.shape or r.ndim != 2 or r.shape[1] != v.size:
-        raise InvalidArgumentError(
-            f"robot and human masks must both have shape (P, {v.size}); got {r.shape}, {h.shape}"
-        )
-    if not (r.any(axis=1).all() and h.any(axis=1).all()):
-        raise InvalidArgumentError("every robot and human set must be non-empty")
-    vv = np.broadcast_to(v, r.shape)
-    max_h = np.where(h, vv, -np.inf).max(axis=1)
-    cand = h & (vv >= max_h[:, None] - tol)
-    pref = cand & r
-    choice = np.where(pref.any(axis=1), pref.argmax(axis=1), cand.argmax(axis=1))
-    union = r | h
-    v_star = np.where(union, vv, -np.inf).max(axis=1)
-    attains = union & (vv >= v_star[:, None] - tol)
-    both = (attains & r & h).any(axis=1)
-    robot_only = (attains & r & ~h).any(axis=1)
-    equal = (r == h).all(axis=1)
-    subset = ~equal & ~(r & ~h).any(axis=1)
-    superset = ~equal & ~(h & ~r).any(axis=1)
-    digit = np.where(subset, "1", np.where(superset, "2", "3"))
-    letter = np.where(both, "A", "B")
-    codes = np.char.add(letter, digit).astype("<U12")
-    codes = np.where(~both & ~robot_only, "UNCLASSIFIED", codes)
-    codes = np.where(equal, "EXACT", codes)
-    detectable = ~r[np.arange(r.shape[0]), choice]
-    codes = np.where(detectable, "DETECTABLE", codes)
-    return codes, choice.astype(np.intp)
 
 
 def enumerate_pairs(n: int) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:

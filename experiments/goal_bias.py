@@ -12,7 +12,7 @@ import argparse
 from dataclasses import dataclass
 
 import csmisspec_theory as cs
-from csmisspec_theory.experiment import evaluate_index_pairs, goal_bias_tuple, setup_world
+from csmisspec_theory.experiment import evaluate_setup, goal_bias_tuple, setup_world
 
 
 @dataclass(frozen=True)
@@ -29,7 +29,7 @@ def main(config: Config) -> dict[str, float | str]:
         "goal bias", cs.goal_bias_gridworld(), prior, cs.default_theta_star(config.k)
     )
     robot, human = goal_bias_tuple(setup)
-    res = evaluate_index_pairs(setup, robot, human, prior, config.beta)
+    res = evaluate_setup(setup, robot, human, prior, config.beta)
     out: dict[str, float | str] = {
         "class": str(res.codes[0]),
         "entropy_change": float(res.entropy_change[0]),

@@ -14,7 +14,7 @@ from click.testing import CliRunner
 
 import csmisspec_theory as cs
 from csmisspec_theory.cli import main
-from csmisspec_theory.experiment import evaluate_index_pairs, exact_enumeration, setup_world
+from csmisspec_theory.experiment import evaluate_setup, exact_enumeration, setup_world
 from csmisspec_theory.plotting import FIGURES
 from csmisspec_theory.reproduce import ReproductionConfig, reproduce
 
@@ -151,7 +151,7 @@ def test_array_evaluation_equals_pair_evaluation() -> None:
     for i, (a, b) in enumerate(pairs):
         r[i, list(a)] = True
         h[i, list(b)] = True
-    arrays = evaluate_index_pairs(setup, r, h, prior, 1.0)
+    arrays = evaluate_setup(setup, r, h, prior, 1.0)
     objects = cs.evaluate_pairs(setup.world, setup.master, pairs, ts, prior, 1.0)
     for i, ev in enumerate(objects):
         assert ev.entropy_change == arrays.entropy_change[i]

@@ -8,8 +8,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import csmisspec_theory as cs
+from csmisspec_theory.choices import classify_masks
 from csmisspec_theory.sampling import (
-    classify_masks,
     enumerate_pairs,
     sample_class_tuples,
     sample_tuples,
@@ -110,14 +110,13 @@ def test_vectorised_classifier_matches_classify_on_every_pair(values: list[float
     n = len(values)
     robot, human = enumerate_pairs(n)
     assert robot.shape == ((2**n - 1) ** 2, n)
-    codes, choice = classify_masks(values, robot, human)
+    out = classify_masks(values, robot, human, tol=1e-9)
     reward = dict(enumerate(values))
     for i in range(robot.shape[0]):
         r = tuple(int(j) for j in np.flatnonzero(robot[i]))
         h = tuple(int(j) for j in np.flatnonzero(human[i]))
         result = cs.classify(r, h, reward, tol=1e-9)
-        assert str(result.code) == codes[i]
-        assert result.human_choice == choice[i]
+        assert out.classification(i, range(n)) == result
 
 
 def test_enumerate_pairs_bounds() -> None:

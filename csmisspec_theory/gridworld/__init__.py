@@ -15,7 +15,9 @@ from csmisspec_theory.gridworld.environments import (
 )
 from csmisspec_theory.gridworld.evaluation import (
     EVALUATION_TOL,
+    EvaluationBatch,
     PairEvaluation,
+    evaluate_masks,
     evaluate_pair,
     evaluate_pairs,
 )
@@ -46,9 +48,11 @@ __all__ = [
     "MASTER_SET_TOL",
     "PAPER_SEEDS",
     "Cell",
+    "EvaluationBatch",
     "Gridworld",
     "PairEvaluation",
     "Trajectory",
+    "evaluate_masks",
     "evaluate_pair",
     "evaluate_pairs",
     "generate_lava",
