@@ -257,11 +257,10 @@ def relation(robot: Iterable[T], human: Iterable[T]) -> Relation:
     return Relation.DISJOINT
 
 
-def _check_tol(tol: float) -> float:
-    try:
-        t = float(tol)
-    except (TypeError, ValueError):
-        raise InvalidTypeError(f"tol must be a real number, got {tol!r}") from None
+def _check_tol(tol: object) -> float:
+    if isinstance(tol, bool) or not isinstance(tol, Real):
+        raise InvalidTypeError(f"tol must be a real number, got {tol!r}")
+    t = float(tol)
     if math.isnan(t) or t < 0:
         raise InvalidArgumentError(f"tol must be a non-negative number, got {tol!r}")
     return t

@@ -20,6 +20,7 @@ however the batch is composed or chunked.
 from __future__ import annotations
 
 import math
+import numbers
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -76,11 +77,10 @@ def _readonly(arr: FloatArray) -> FloatArray:
     return out
 
 
-def _check_beta(beta: float) -> float:
-    try:
-        b = float(beta)
-    except (TypeError, ValueError):
-        raise InvalidTypeError(f"beta must be a real number, got {beta!r}") from None
+def _check_beta(beta: object) -> float:
+    if isinstance(beta, bool) or not isinstance(beta, numbers.Real):
+        raise InvalidTypeError(f"beta must be a real number, got {beta!r}")
+    b = float(beta)
     if math.isnan(b) or b < 0:
         raise InvalidArgumentError(f"beta must be a non-negative number or +inf, got {beta!r}")
     return b
@@ -298,6 +298,26 @@ class Belief:
     probs: FloatArray
     thetas: FloatArray
 
+    def __post_init__(self) -> None:
+        probs = _float_array(self.probs, "probs", 1)
+        thetas = _float_array(self.thetas, "thetas", 2)
+        if thetas.shape[0] != probs.shape[0]:
+            raise InvalidArgumentError(
+                f"probs has {probs.shape[0]} entries but thetas has {thetas.shape[0]} rows"
+            )
+        if np.any(probs < 0) or not math.isclose(math.fsum(probs.tolist()), 1.0, rel_tol=1e-9):
+            raise InvalidArgumentError("probs must be non-negative and sum to one")
+        object.__setattr__(self, "probs", probs)
+        object.__setattr__(self, "thetas", thetas)
+
+    @classmethod
+    def _trusted(cls, probs: FloatArray, thetas: FloatArray) -> Belief:
+        """A belief from arrays the package has already validated (no checks: hot paths)."""
+        belief = object.__new__(cls)
+        object.__setattr__(belief, "probs", probs)
+        object.__setattr__(belief, "thetas", thetas)
+        return belief
+
     def entropy(self) -> float:
         """Shannon entropy ``−Σ_k B_k ln B_k`` in nats, with ``0 ln 0 = 0``."""
         return float(_entropies(self.probs[None, :])[0])
@@ -327,11 +347,21 @@ class BeliefBatch:
     probs: FloatArray
     thetas: FloatArray
 
+    def __post_init__(self) -> None:
+        probs = _float_array(self.probs, "probs", 2)
+        thetas = _float_array(self.thetas, "thetas", 2)
+        if thetas.shape[0] != probs.shape[1]:
+            raise InvalidArgumentError(
+                f"probs has {probs.shape[1]} columns but thetas has {thetas.shape[0]} rows"
+            )
+        object.__setattr__(self, "probs", probs)
+        object.__setattr__(self, "thetas", thetas)
+
     def __len__(self) -> int:
         return int(self.probs.shape[0])
 
     def __getitem__(self, i: int) -> Belief:
-        return Belief(self.probs[i], self.thetas)
+        return Belief._trusted(self.probs[i], self.thetas)
 
     def __iter__(self) -> Iterator[Belief]:
         return (self[i] for i in range(len(self)))

@@ -225,3 +225,30 @@ def test_errors_are_raised_before_any_work_for_beta_zero() -> None:
 def test_zero_tol_and_zero_beta_are_allowed() -> None:
     assert cs.classify(["a"], ["a"], V, tol=0).code is cs.MisspecificationClass.EXACT
     assert cs.posterior(F2, 1, PRIOR, 0).probs.tolist() == [0.5, 0.5]
+
+
+@pytest.mark.parametrize("beta", ["2", True, None, [1.0]])
+def test_beta_must_be_a_real_number_not_a_string_or_bool(beta: object) -> None:
+    prior = cs.Prior([[1.0], [-1.0]])
+    with pytest.raises(cs.InvalidTypeError, match="beta"):
+        cs.posterior([[0.0], [1.0]], 0, prior, beta)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("tol", ["0.1", False])
+def test_tol_must_be_a_real_number_not_a_string_or_bool(tol: object) -> None:
+    with pytest.raises(cs.InvalidTypeError, match="tol"):
+        cs.classify(["a"], ["a", "b"], {"a": 1.0, "b": 0.0}, tol=tol)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("probs", "thetas", "match"),
+    [
+        ([0.5, 0.6], [[1.0], [2.0]], "sum to one"),
+        ([1.5, -0.5], [[1.0], [2.0]], "non-negative"),
+        ([0.5, 0.5], [[1.0], [2.0], [3.0]], "rows"),
+        ([float("nan"), 1.0], [[1.0], [2.0]], "finite"),
+    ],
+)
+def test_belief_is_validated_on_construction(probs, thetas, match) -> None:
+    with pytest.raises(cs.InvalidArgumentError, match=match):
+        cs.Belief(probs, thetas)
