@@ -137,6 +137,7 @@ nav:
       - Errors: reference/errors.md
       - Gridworld: reference/gridworld.md
       - Sampling tuples: reference/sampling.md
+      - Experiments and figures: reference/experiment.md
       - Reproduction: reference/reproduce.md
       - Hypothesis strategies: reference/strategies.md
   - Reproduction: reproduction/index.md
