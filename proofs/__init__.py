@@ -25,6 +25,7 @@ MODULES: list[str] = [
     "proof_boltzmann",
     "proof_b1_empty",
     "proof_worst_case",
+    "proof_small_worlds",
 ]
 """The proof modules, in the order `run_all` runs them."""
 
