@@ -21,6 +21,7 @@ from typing import Any, Generic, TypeVar
 import numpy as np
 import numpy.typing as npt
 
+from csmisspec_theory._validate import is_real
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, MissingRewardError
 
 __all__ = [
@@ -258,7 +259,7 @@ def relation(robot: Iterable[T], human: Iterable[T]) -> Relation:
 
 
 def _check_tol(tol: object) -> float:
-    if isinstance(tol, bool) or not isinstance(tol, Real):
+    if not is_real(tol):
         raise InvalidTypeError(f"tol must be a real number, got {tol!r}")
     t = float(tol)
     if math.isnan(t) or t < 0:

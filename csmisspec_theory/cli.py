@@ -9,6 +9,7 @@ from __future__ import annotations
 import functools
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any, TypeVar
 
 import click
@@ -117,6 +118,15 @@ def demo() -> None:
     help="Points of the prior circle.",
 )
 @click.option(
+    "--w-goal", type=float, default=2.0, show_default=True, help="The prior's goal weight."
+)
+@click.option(
+    "--theta-star-index",
+    type=click.IntRange(min=0),
+    default=None,
+    help="Index of θ* in the prior circle (default: the point nearest 225°).",
+)
+@click.option(
     "--a2-mode",
     type=click.Choice(["mirror", "independent"]),
     default="mirror",
@@ -125,10 +135,10 @@ def demo() -> None:
 )
 @click.option(
     "--a3-mode",
-    type=click.Choice(["symmetric", "independent"]),
-    default="symmetric",
+    type=click.Choice(["independent", "symmetric"]),
+    default="independent",
     show_default=True,
-    help="A3 tuples in swap-closed halves (claim C9) or not.",
+    help="A3 tuples of the tables drawn freely, or in swap-closed halves (C9 always is).",
 )
 @click.option(
     "--exact-n",
@@ -138,41 +148,33 @@ def demo() -> None:
     help="Master elements enumerated exhaustively per world (0: skip).",
 )
 @click.option("--no-figures", is_flag=True, help="Skip the figures.")
-@click.option("--smoke", is_flag=True, help="A seconds-long run that exercises every output.")
+@click.option(
+    "--smoke",
+    is_flag=True,
+    help="A seconds-long preset (K = 24, 40 samples, n = 6); options given explicitly still apply.",
+)
+@click.pass_context
 @_user_errors
-def reproduce(
-    out: str,
-    seed: int,
-    tuples_per_class: int,
-    samples: int,
-    beta: float,
-    k: int,
-    a2_mode: str,
-    a3_mode: str,
-    exact_n: int,
-    no_figures: bool,
-    smoke: bool,
-) -> None:
+def reproduce(ctx: click.Context, /, out: str, smoke: bool, **options: Any) -> None:
     """Reproduce every table, figure and claim of the paper into OUT (open summary.md first)."""
+    from dataclasses import asdict
+
     from rich.console import Console
 
     from csmisspec_theory.reproduce import ReproductionConfig
     from csmisspec_theory.reproduce import reproduce as run
 
-    if smoke:
-        config = ReproductionConfig.smoke(seed)
-    else:
-        config = ReproductionConfig(
-            seed=seed,
-            k=k,
-            beta=beta,
-            tuples_per_class=tuples_per_class,
-            samples=samples,
-            a2_mode=a2_mode,  # type: ignore[arg-type]
-            a3_mode=a3_mode,  # type: ignore[arg-type]
-            exact_n=exact_n,
-            figures=not no_figures,
-        )
+    if not out.strip():
+        raise click.BadParameter("the output folder must not be empty", param_hint="--out")
+    base = asdict(ReproductionConfig.smoke() if smoke else ReproductionConfig())
+    renamed = {"no_figures": "figures"}
+    for name, value in options.items():
+        source = ctx.get_parameter_source(name)
+        if smoke and source is not click.core.ParameterSource.COMMANDLINE:
+            continue  # the smoke preset's value
+        key = renamed.get(name, name)
+        base[key] = (not value) if name == "no_figures" else value
+    config = ReproductionConfig(**base)
     console = Console(stderr=True)
     result = run(config, out, progress=console.is_terminal)
     held = [cid for cid, c in result.claims.items() if c["holds"] is True]
@@ -184,7 +186,7 @@ def reproduce(
         click.echo(f"Claims that do not hold here: {', '.join(failed)} (see claims.md)")
     if undecided:
         click.echo(f"Undecided: {', '.join(undecided)}")
-    click.echo(f"Open {out}/summary.md first.")
+    click.echo(f"Open {Path(out) / 'summary.md'} first.")
 
 
 @main.command()

@@ -18,7 +18,7 @@ last bit (the anti-symmetry behind Theorem 1).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Literal
 
@@ -143,7 +143,7 @@ def run_randomized(
     per_class: int,
     classes: Sequence[MisspecificationClass] = PAPER_CLASSES,
     a2: Literal["mirror", "independent"] = "mirror",
-    a3: Literal["independent", "symmetric"] = "symmetric",
+    a3: Literal["independent", "symmetric"] = "independent",
     keep_probs: bool = True,
 ) -> RandomizedRun:
     """Draw ``per_class`` tuples of each class in each world and evaluate them.
@@ -227,6 +227,29 @@ class ExactSummary:
     seconds: float
 
 
+def _class_means(
+    values: FloatArray,
+    codes: npt.NDArray[np.str_],
+    names: Sequence[str],
+    counts: dict[str, int],
+    sym_expectation: Callable[[FloatArray, npt.NDArray[np.bool_]], float],
+) -> dict[str, float]:
+    """Uniform-over-the-class means.
+
+    The swap-closed A3 class is summed pair by pair with its swaps (:func:`math.fsum`), so
+    anti-symmetric measures give exactly 0.0 there too.
+    """
+    out = {}
+    for c in names:
+        if not counts[c]:
+            out[c] = math.nan
+        elif c == "A3":
+            out[c] = sym_expectation(values, codes == c)
+        else:
+            out[c] = float(np.mean(values[codes == c]))
+    return out
+
+
 def exact_enumeration(setup: WorldSetup, prior: Prior, beta: float, n: int) -> ExactSummary:
     """Enumerate every ordered pair of subsets of the first ``n`` master elements (SPEC §4).
 
@@ -307,10 +330,8 @@ def exact_enumeration(setup: WorldSetup, prior: Prior, beta: float, n: int) -> E
         n=n,
         pairs=int(codes.size),
         counts=counts,
-        mean_entropy_change={
-            c: float(np.mean(dh[codes == c])) if counts[c] else math.nan for c in names
-        },
-        mean_regret={c: float(np.mean(reg[codes == c])) if counts[c] else math.nan for c in names},
+        mean_entropy_change=_class_means(dh, codes, names, counts, sym_expectation),
+        mean_regret=_class_means(reg, codes, names, counts, sym_expectation),
         a1a2_expected_regret=sym_expectation(reg, a1a2),
         a1a2_expected_entropy_change=sym_expectation(dh, a1a2),
         a3_expected_regret=sym_expectation(reg, a3),

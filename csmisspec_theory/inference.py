@@ -20,7 +20,6 @@ however the batch is composed or chunked.
 from __future__ import annotations
 
 import math
-import numbers
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -28,6 +27,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from csmisspec_theory._validate import is_real
 from csmisspec_theory.errors import (
     ImpossibleObservationError,
     InvalidArgumentError,
@@ -78,7 +78,7 @@ def _readonly(arr: FloatArray) -> FloatArray:
 
 
 def _check_beta(beta: object) -> float:
-    if isinstance(beta, bool) or not isinstance(beta, numbers.Real):
+    if not is_real(beta):
         raise InvalidTypeError(f"beta must be a real number, got {beta!r}")
     b = float(beta)
     if math.isnan(b) or b < 0:
@@ -197,6 +197,8 @@ def circle_prior(k: int = 72, w_goal: float = 2.0) -> Prior:
         [[1.0, 2.0, 0.0], [0.0, 2.0, 1.0], [-1.0, 2.0, 0.0], [-0.0, 2.0, -1.0]]
     """
     kk = _check_k(k)
+    if not is_real(w_goal):
+        raise InvalidTypeError(f"w_goal must be a real number, got {w_goal!r}")
     if not math.isfinite(float(w_goal)):
         raise InvalidArgumentError(f"w_goal must be finite, got {w_goal!r}")
     phi = 2.0 * np.pi * np.arange(kk) / kk

@@ -137,19 +137,14 @@ def _pooled(run: Any, attr: str) -> dict[str, npt.NDArray[np.float64]]:
     }
 
 
-def _example_tuples(run: Any) -> tuple[int, int, int]:
-    """A world, a B3 tuple with the largest regret there, and a B2 tuple in the same world."""
+def _example_b3(run: Any) -> tuple[int, int]:
+    """The world and index of the B3 tuple with the largest regret (first on ties)."""
     best = (-np.inf, 0, 0)
     for w, res in enumerate(run.results):
         for i in np.flatnonzero(res.codes == "B3"):
             if res.regret[i] > best[0]:
                 best = (float(res.regret[i]), w, int(i))
-    _, w, i3 = best
-    res = run.results[w]
-    b2 = np.flatnonzero(res.codes == "B2")
-    same_choice = [j for j in b2 if res.human_choice[j] == res.human_choice[i3]]
-    i2 = int(same_choice[0] if same_choice else b2[0])
-    return w, i2, i3
+    return best[1], best[2]
 
 
 def write_figures(
@@ -160,8 +155,16 @@ def write_figures(
     goal: Any,
     prior: Prior,
     theta_star: npt.NDArray[np.float64],
+    beta: float,
 ) -> list[str]:
-    """Write every figure of the reproduction into ``out`` (names in :data:`FIGURES`)."""
+    """Write every figure of the reproduction into ``out`` (names in :data:`FIGURES`).
+
+    The B2/B3 example (paper's Figs. 3, 6–8) takes the B3 tuple ``⟨C_R3, C_H⟩`` of largest
+    regret and, as its B2 counterpart, ``⟨C_R3 ∪ C_H, C_H⟩``: the same human set and choice,
+    the optimum still only in the robot's set, so the tuple is B2.
+    """
+    from csmisspec_theory.gridworld.evaluation import evaluate_masks
+
     written = []
     setups = paper.setups
 
@@ -193,9 +196,20 @@ def write_figures(
         fig.tight_layout()
         written.append(_save(fig, out / name))
 
-    w, i2, i3 = _example_tuples(paper)
+    w, i3 = _example_b3(paper)
     setup, res = setups[w], paper.results[w]
     master = setup.master
+    b2 = evaluate_masks(
+        setup.world,
+        master,
+        (res.robot[i3] | res.human[i3])[None, :],
+        res.human[i3][None, :],
+        theta_star,
+        prior,
+        beta,
+    )
+    assert str(b2.codes[0]) == "B2"  # internal invariant: see the docstring
+    assert b2.human_choice[0] == res.human_choice[i3]
 
     def members(mask: npt.NDArray[np.bool_]) -> list[Any]:
         return [master[j] for j in np.flatnonzero(mask)]
@@ -205,12 +219,12 @@ def write_figures(
     plot_trajectories(
         axes[0, 1], setup.world, [master[res.human_choice[i3]]], colors=["k"], title="c_H"
     )
-    plot_trajectories(axes[0, 2], setup.world, members(res.robot[i2]), title="C_R2 (B2)")
+    plot_trajectories(axes[0, 2], setup.world, members(b2.robot[0]), title="C_R2 = C_R3 ∪ C_H (B2)")
     plot_belief(axes[1, 0], res.probs_h[i3], prior, theta_star, "P(θ | c_H, C_H) (correct)")
-    plot_belief(axes[1, 1], res.probs_r[i2], prior, theta_star, "P(θ | c_H, C_R2) (B2)")
+    plot_belief(axes[1, 1], b2.probs_r[0], prior, theta_star, "P(θ | c_H, C_R2) (B2)")
     plot_belief(axes[1, 2], res.probs_r[i3], prior, theta_star, "P(θ | c_H, C_R3) (B3)")
     fig.suptitle(
-        f"{setup.name}: B2 regret {res.regret[i2]:.3f}, B3 regret {res.regret[i3]:.3f} "
+        f"{setup.name}: B2 regret {b2.regret[0]:.3f}, B3 regret {res.regret[i3]:.3f} "
         "(paper's Figs. 3, 6–8)",
         fontsize=10,
     )

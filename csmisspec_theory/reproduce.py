@@ -54,6 +54,7 @@ from csmisspec_theory.inference import (
     circle_prior,
     default_theta_star_index,
 )
+from csmisspec_theory.sampling import sample_tuples
 from csmisspec_theory.symmetry import SymmetricDistribution
 
 __all__ = ["PAPER", "ReproductionConfig", "ReproductionResult", "reproduce"]
@@ -97,8 +98,9 @@ class ReproductionConfig:
             decides C4–C6); 0 skips the large run.
         a2_mode: ``"mirror"``: A2 tuples are the swaps of the A1 tuples (the paper's
             setting); ``"independent"``: drawn on their own.
-        a3_mode: ``"symmetric"``: A3 tuples in swap-closed halves (claim C9);
-            ``"independent"``.
+        a3_mode: How the A3 tuples of the tables and of C4–C6 are drawn: ``"independent"``
+            (default) or ``"symmetric"`` (swap-closed halves, which forces a zero median
+            ΔH and mean regret). Claim C9 always uses its own swap-closed A3 draw.
         exact_n: Master elements enumerated in the exact mode (≤ 12; capped by each master
             set's size); 0 skips it.
         bootstrap: Bootstrap resamples for confidence intervals.
@@ -113,7 +115,7 @@ class ReproductionConfig:
     tuples_per_class: int = 6
     samples: int = 1000
     a2_mode: Literal["mirror", "independent"] = "mirror"
-    a3_mode: Literal["independent", "symmetric"] = "symmetric"
+    a3_mode: Literal["independent", "symmetric"] = "independent"
     exact_n: int = 8
     bootstrap: int = 2000
     figures: bool = True
@@ -188,7 +190,7 @@ def _stats(x: FloatArray) -> dict[str, float]:
     return {
         "n": float(x.size),
         "mean": float(np.mean(x)),
-        "std": float(np.std(x, ddof=1)) if x.size > 1 else 0.0,
+        "std": float(np.std(x, ddof=1)) if x.size > 1 else math.nan,
         "median": float(med),
         "q1": float(q1),
         "q3": float(q3),
@@ -395,6 +397,13 @@ def reproduce(
             a2=config.a2_mode,
             a3=config.a3_mode,
         )
+        # Claim C9's own A3 tuples, in swap-closed halves (never used by the tables).
+        c9_pairs = [
+            sample_tuples(
+                s.values, M.A3, 2 * math.ceil(config.tuples_per_class / 2), rng, symmetric=True
+            )
+            for s in setups
+        ]
         step("paper run", t0)
 
         t0 = time.perf_counter()
@@ -434,10 +443,12 @@ def reproduce(
         if large is not None:
             h, rows = _per_sample_rows("large", large)
             files["samples_large.csv"] = _csv_text(h, rows)
-        claims = _claims(config, paper, large, goal, goal_setup, exact, prior, rng)
+        claims = _claims(config, paper, large, goal, exact, c9_pairs, prior, rng)
         files.update(_tables(config, paper, large, goal, exact))
         files["claims.md"] = _claims_markdown(claims)
-        files["claims.json"] = json.dumps(claims, indent=2, sort_keys=True, default=float) + "\n"
+        files["claims.json"] = (
+            json.dumps(_json_safe(claims), indent=2, sort_keys=True, allow_nan=False) + "\n"
+        )
         files["summary.md"] = _summary_markdown(config, files, claims)
         for name, text in files.items():
             (tmp / name).write_text(text, encoding="utf-8")
@@ -447,7 +458,9 @@ def reproduce(
             t0 = time.perf_counter()
             from csmisspec_theory import plotting
 
-            plotting.write_figures(tmp, paper, large, goal_setup, goal, prior, theta_star)
+            plotting.write_figures(
+                tmp, paper, large, goal_setup, goal, prior, theta_star, config.beta
+            )
             step("figures", t0)
 
         timings["total"] = time.perf_counter() - t_all
@@ -526,11 +539,14 @@ def _tables(
                 for setup, res in zip(run.setups, run.results, strict=True):
                     st = _stats(getattr(res, attr)[res.codes == c])
                     rows.append([run_name, setup.name, attr, c, *st.values()])
-                # The paper's formula: tuple j's measure averaged over the worlds.
+                # The paper's formula (Section 4.3): the j-th tuple of each world averaged over
+                # the worlds (the j-th tuples of different worlds are unrelated draws).
                 per_world = [getattr(r, attr)[r.codes == c] for r in run.results]
                 m = min(len(p) for p in per_world)
                 avg = np.mean(np.stack([p[:m] for p in per_world]), axis=0)
-                rows.append([run_name, "world-averaged", attr, c, *_stats(avg).values()])
+                rows.append(
+                    [run_name, "world-averaged (paper's formula)", attr, c, *_stats(avg).values()]
+                )
     files["classes.csv"] = _csv_text(headers, rows)
     files["classes.md"] = _markdown(headers, rows)
 
@@ -571,8 +587,8 @@ def _claims(
     paper: RandomizedRun,
     large: RandomizedRun | None,
     goal: EvaluationBatch,
-    goal_setup: WorldSetup,
     exact: Sequence[ExactSummary],
+    c9_pairs: Sequence[Sequence[tuple[tuple[int, ...], tuple[int, ...]]]],
     prior: Prior,
     rng: np.random.Generator,
 ) -> dict[str, dict[str, Any]]:
@@ -616,14 +632,17 @@ def _claims(
         table = _lookup_regrets(setup, [*a1_pairs, *swaps], prior, config.beta)
         mixture = SymmetricDistribution.closure(a1_pairs)
         sym_values.append(mixture.expectation(_lookup(table)))
-    exact_a1a2 = [e.a1a2_expected_regret for e in exact]
+    exact_a1a2 = [e.a1a2_expected_regret for e in exact if not math.isnan(e.a1a2_expected_regret)]
     claims["C3"] = {
         "claim": "expected regret over the symmetric A1 ∪ A2 mixture is exactly 0 (Theorem 1)",
         "kind": "exact",
         "statistic": "E_D[regret], D = uniform on the sampled A1 tuples and their swaps, per "
         "world; and D = uniform on all A1 ∪ A2 pairs of the first n master elements (exact mode)",
         "value": {"sampled": sym_values, "exact": exact_a1a2},
-        "n": {"sampled": len(paper.pairs[0][M.A1]), "exact": [e.counts["A1"] * 2 for e in exact]},
+        "n": {
+            "sampled_a1_tuples_and_swaps": sum(2 * len(p[M.A1]) for p in paper.pairs),
+            "exact_a1_a2_pairs": sum(e.counts["A1"] + e.counts["A2"] for e in exact),
+        },
         "holds": all(v == 0.0 for v in [*sym_values, *exact_a1a2]),
     }
 
@@ -742,13 +761,12 @@ def _claims(
     }
 
     a3_sampled: list[float] = []
-    if config.a3_mode == "symmetric":
-        for setup, pairs in zip(paper.setups, paper.pairs, strict=True):
-            a3_pairs = pairs[M.A3]
-            table = _lookup_regrets(setup, a3_pairs, prior, config.beta)
-            a3_sampled.append(SymmetricDistribution(a3_pairs).expectation(_lookup(table)))
+    for setup, a3_pairs in zip(paper.setups, c9_pairs, strict=True):
+        table = _lookup_regrets(setup, a3_pairs, prior, config.beta)
+        a3_sampled.append(SymmetricDistribution(a3_pairs).expectation(_lookup(table)))
     violations = sum(e.condition_violations for e in exact)
-    exact_a3 = [e.a3_expected_regret for e in exact]
+    # A world whose first n master elements admit no A3 pair has nothing to decide (NaN).
+    exact_a3 = [e.a3_expected_regret for e in exact if not math.isnan(e.a3_expected_regret)]
     claims["C9"] = {
         "claim": "for an optimal human, every pair whose two orientations are both "
         "non-DETECTABLE meets the theorem's condition, so a symmetric A3 mixture has exactly 0 "
@@ -757,12 +775,29 @@ def _claims(
         "statistic": "pairs violating the condition (exact mode); E_D[regret] for D uniform on "
         "the swap-closed sampled A3 tuples and on all A3 pairs (exact mode)",
         "value": {"violations": violations, "sampled": a3_sampled, "exact": exact_a3},
-        "n": {"exact_pairs": sum(e.pairs for e in exact), "sampled": len(a3_sampled)},
-        "holds": violations == 0
-        and all(v == 0.0 for v in [*a3_sampled, *exact_a3])
-        and bool(exact or a3_sampled),
+        "n": {
+            "exact_pairs": sum(e.pairs for e in exact),
+            "exact_a3_pairs": sum(e.counts["A3"] for e in exact),
+            "sampled_a3_tuples": sum(len(p) for p in c9_pairs),
+        },
+        "holds": violations == 0 and all(v == 0.0 for v in [*a3_sampled, *exact_a3]),
     }
     return claims
+
+
+def _json_safe(x: Any) -> Any:
+    """Plain JSON values: NaN and infinities become null (strict JSON has no NaN)."""
+    if isinstance(x, dict):
+        return {str(k): _json_safe(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_json_safe(v) for v in x]
+    if isinstance(x, float | np.floating):
+        return float(x) if math.isfinite(x) else None
+    if isinstance(x, np.integer):
+        return int(x)
+    if isinstance(x, np.bool_):
+        return bool(x)
+    return x
 
 
 def _lookup(
@@ -811,7 +846,7 @@ def _claims_markdown(claims: dict[str, dict[str, Any]]) -> str:
         lines.append(f"## {cid}: {c['claim']}\n")
         lines.append(f"*Statistic:* {c['statistic']}.\n")
         lines.append(f"*Holds:* {_fmt(c['holds'])}.\n")
-        lines.append("```json\n" + json.dumps(c["value"], indent=2, default=float) + "\n```\n")
+        lines.append("```json\n" + json.dumps(_json_safe(c["value"]), indent=2) + "\n```\n")
         if "parts" in c:
             lines.append(
                 "*Parts:* " + "; ".join(f"{k}: {_fmt(v)}" for k, v in c["parts"].items()) + "\n"

@@ -32,6 +32,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from csmisspec_theory._validate import is_real
 from csmisspec_theory.choices import MisspecificationClass
 from csmisspec_theory.errors import ImpossibleRequestError, InvalidArgumentError, InvalidTypeError
 
@@ -195,8 +196,15 @@ def sample_tuples(
         raise InvalidTypeError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
     if isinstance(size, bool) or not isinstance(size, int | np.integer) or size < 0:
         raise InvalidArgumentError(f"size must be a non-negative integer, got {size!r}")
+    if not is_real(tol):
+        raise InvalidTypeError(f"tol must be a real number, got {tol!r}")
+    tol = float(tol)
     if not tol >= 0:
         raise InvalidArgumentError(f"tol must be non-negative, got {tol!r}")
+    if max_union is not None and (
+        isinstance(max_union, bool) or not isinstance(max_union, int | np.integer)
+    ):
+        raise InvalidTypeError(f"max_union must be an integer or None, got {max_union!r}")
     if symmetric and (m is not M.A3 or size % 2):
         raise InvalidArgumentError(
             f"symmetric sampling needs class A3 and an even size, got {m} and {size}"

@@ -241,7 +241,13 @@ def symmetrized(sampler: PairSampler) -> PairSampler:
         raise InvalidTypeError(f"sampler must be callable, got {type(sampler).__name__}")
 
     def sample(rng: np.random.Generator) -> tuple[Any, Any]:
-        x, y = sampler(rng)
+        drawn = sampler(rng)
+        try:
+            x, y = drawn
+        except (TypeError, ValueError):
+            raise InvalidTypeError(
+                f"the sampler must return a pair (C_x, C_y), got {drawn!r}"
+            ) from None
         return (y, x) if rng.integers(2) == 1 else (x, y)
 
     return sample

@@ -23,6 +23,10 @@ class Config:
     beta: float = 1.0
     n: int = 10
 
+    def __post_init__(self) -> None:
+        if not 1 <= self.n <= 12:
+            raise cs.InvalidArgumentError(f"n must be between 1 and 12, got {self.n}")
+
 
 def main(config: Config) -> list[ExactSummary]:
     prior = cs.circle_prior(config.k)
@@ -41,9 +45,19 @@ def main(config: Config) -> list[ExactSummary]:
     return out
 
 
+def _nonnegative(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
+    return value
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--n", type=int, default=10)
+    parser.add_argument("--n", type=_nonnegative, default=10)
     parser.add_argument("--smoke", action="store_true", help="a seconds-long run")
     args = parser.parse_args()
-    main(Config(k=24, n=5) if args.smoke else Config(n=args.n))
+    try:
+        main(Config(k=24, n=5) if args.smoke else Config(n=args.n))
+    except cs.CsMisspecError as exc:  # a user mistake: one line, no traceback
+        parser.exit(2, f"error: {exc}\n")

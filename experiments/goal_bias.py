@@ -41,9 +41,19 @@ def main(config: Config) -> dict[str, float | str]:
     return out
 
 
+def _nonnegative(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
+    return value
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--beta", type=float, default=1.0)
     parser.add_argument("--smoke", action="store_true", help="a seconds-long run")
     args = parser.parse_args()
-    main(Config(k=24) if args.smoke else Config(beta=args.beta))
+    try:
+        main(Config(k=24) if args.smoke else Config(beta=args.beta))
+    except cs.CsMisspecError as exc:  # a user mistake: one line, no traceback
+        parser.exit(2, f"error: {exc}\n")

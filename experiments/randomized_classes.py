@@ -27,7 +27,7 @@ class Config:
     beta: float = 1.0
     per_class: int = 6
     a2_mode: str = "mirror"
-    a3_mode: str = "symmetric"
+    a3_mode: str = "independent"
 
 
 def main(config: Config) -> dict[str, dict[str, float]]:
@@ -60,14 +60,24 @@ def main(config: Config) -> dict[str, dict[str, float]]:
     return summary
 
 
+def _nonnegative(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
+    return value
+
+
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--per-class", type=int, default=6)
+    parser.add_argument("--seed", type=_nonnegative, default=0)
+    parser.add_argument("--per-class", type=_nonnegative, default=6)
     parser.add_argument("--beta", type=float, default=1.0)
     parser.add_argument("--smoke", action="store_true", help="a seconds-long run")
     args = parser.parse_args()
     cfg = Config(seed=args.seed, per_class=args.per_class, beta=args.beta)
     if args.smoke:
         cfg = Config(seed=args.seed, k=24, per_class=2)
-    main(cfg)
+    try:
+        main(cfg)
+    except cs.CsMisspecError as exc:  # a user mistake: one line, no traceback
+        parser.exit(2, f"error: {exc}\n")

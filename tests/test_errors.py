@@ -252,3 +252,28 @@ def test_tol_must_be_a_real_number_not_a_string_or_bool(tol: object) -> None:
 def test_belief_is_validated_on_construction(probs, thetas, match) -> None:
     with pytest.raises(cs.InvalidArgumentError, match=match):
         cs.Belief(probs, thetas)
+
+
+@pytest.mark.parametrize("w_goal", ["x", None, True])
+def test_circle_prior_w_goal_must_be_real(w_goal: object) -> None:
+    with pytest.raises(cs.InvalidTypeError, match="w_goal"):
+        cs.circle_prior(4, w_goal)  # type: ignore[arg-type]
+
+
+def test_sample_tuples_argument_types() -> None:
+    rng = np.random.default_rng(0)
+    with pytest.raises(cs.InvalidTypeError, match="tol"):
+        cs.sample_tuples([1.0, 2.0, 3.0], "A1", 1, rng, tol="x")  # type: ignore[arg-type]
+    with pytest.raises(cs.InvalidTypeError, match="max_union"):
+        cs.sample_tuples([1.0, 2.0, 3.0], "A1", 1, rng, max_union=2.7)  # type: ignore[arg-type]
+
+
+def test_symmetrized_sampler_must_return_a_pair() -> None:
+    with pytest.raises(cs.InvalidTypeError, match="pair"):
+        cs.symmetrized(lambda rng: 1)(np.random.default_rng(0))  # type: ignore[arg-type,return-value]
+
+
+def test_dp_too_large_for_memory_is_a_clear_error() -> None:
+    world = cs.Gridworld(np.zeros((20, 20)), horizon=10**7)
+    with pytest.raises(cs.InvalidArgumentError, match="GiB"):
+        cs.optimal_trajectory(world, [0.0, 0.0, -1.0])

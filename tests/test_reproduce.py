@@ -125,7 +125,8 @@ def test_interrupted_run_leaves_no_files(tmp_path: Path, monkeypatch: pytest.Mon
     ("args", "message"),
     [
         (["--beta", "-1"], "beta"),
-        (["--tuples-per-class", "3"], "even"),
+        (["--tuples-per-class", "3", "--a3-mode", "symmetric"], "even"),
+        (["--theta-star-index", "72"], "theta_star_index"),
         (["--exact-n", "13"], "exact-n"),
     ],
 )
@@ -192,3 +193,73 @@ def test_experiment_scripts_smoke(script: str, monkeypatch: pytest.MonkeyPatch, 
     monkeypatch.setattr(sys, "argv", [script, "--smoke"])
     runpy.run_path(str(EXPERIMENTS / script), run_name="__main__")
     assert capsys.readouterr().out.strip()
+
+
+def test_cli_empty_out_is_a_usage_error() -> None:
+    result = CliRunner().invoke(main, ["reproduce", "--out", "  "])
+    assert result.exit_code == 2
+    assert "must not be empty" in result.output
+
+
+def test_smoke_preset_keeps_explicit_options(tmp_path: Path) -> None:
+    out = tmp_path / "o"
+    args = ["reproduce", "--smoke", "--beta", "2.5", "--no-figures", "--out", str(out)]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 0, result.output
+    config = json.loads((out / "metadata.json").read_text())["config"]
+    assert config["beta"] == 2.5
+    assert config["figures"] is False
+    assert config["k"] == ReproductionConfig.smoke().k  # from the preset
+
+
+def _strict_json(text: str) -> object:
+    def reject(name: str) -> None:
+        raise ValueError(f"non-standard JSON constant {name}")
+
+    return json.loads(text, parse_constant=reject)
+
+
+def test_claims_without_exact_pairs_are_decided_from_the_data_there_is(tmp_path: Path) -> None:
+    """With exact_n = 1 the exact mode has no A1, A2 or A3 pairs (one element): C3 and C9 are
+    decided by the sampled mixtures alone, not failed by an empty class, and the JSON stays
+    strict (no NaN)."""
+    base = ReproductionConfig.smoke().__dict__
+    reproduce(ReproductionConfig(**{**base, "exact_n": 1, "figures": False}), tmp_path)
+    claims = _strict_json((tmp_path / "claims.json").read_text())
+    assert isinstance(claims, dict)
+    assert claims["C3"]["value"]["exact"] == []
+    assert claims["C3"]["holds"] is True
+    assert claims["C9"]["value"]["exact"] == []
+    assert claims["C9"]["holds"] is True
+
+
+def test_c9_uses_its_own_swap_closed_a3_tuples(smoke_dir: Path) -> None:
+    claims = json.loads((smoke_dir / "claims.json").read_text())
+    n = claims["C9"]["n"]
+    assert n["sampled_a3_tuples"] == 4 * ReproductionConfig.smoke().tuples_per_class
+    assert claims["C9"]["value"]["sampled"] == [0.0, 0.0, 0.0, 0.0]
+    assert (
+        claims["C3"]["n"]["sampled_a1_tuples_and_swaps"]
+        == 8 * ReproductionConfig.smoke().tuples_per_class
+    )
+
+
+@pytest.mark.parametrize(
+    ("script", "args", "message"),
+    [
+        ("exact_enumeration.py", ["--n", "0"], "n must be between 1 and 12"),
+        ("exact_enumeration.py", ["--n", "13"], "n must be between 1 and 12"),
+        ("goal_bias.py", ["--beta", "-1"], "beta"),
+        ("randomized_classes.py", ["--seed", "-1"], "non-negative"),
+    ],
+)
+def test_experiment_scripts_reject_bad_input_in_one_line(
+    script: str, args: list[str], message: str, monkeypatch: pytest.MonkeyPatch, capsys
+) -> None:
+    monkeypatch.setattr(sys, "argv", [script, *args])
+    with pytest.raises(SystemExit) as exit_info:
+        runpy.run_path(str(EXPERIMENTS / script), run_name="__main__")
+    assert exit_info.value.code == 2
+    err = capsys.readouterr().err
+    assert message in err
+    assert "Traceback" not in err

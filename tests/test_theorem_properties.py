@@ -99,3 +99,28 @@ def test_worst_human_choice_only_in_b3_and_large_beta_abandons_theta_star(
         assert inf.belief_r.probs[k] == 0.0
         assert inf.belief_h.probs[k] > 0.0
         event("c_H worst in C_R (B3)")
+
+
+def test_worst_case_b3_instances_exist_in_a_paper_world_and_abandon_theta_star() -> None:
+    """The random-grid property above only asserts when a worst case is drawn; here one is
+    found deterministically (paper world 0, K = 72, fixed seed) and checked the same way."""
+    prior = cs.circle_prior(72)
+    theta_star = cs.default_theta_star(72)
+    k = cs.default_theta_star_index(72)
+    world = cs.paper_gridworlds()[0]
+    master = cs.master_choice_set(world, prior)
+    values = np.array([t.return_under(theta_star) for t in master])
+    pairs = cs.sample_tuples(values, "B3", 200, np.random.default_rng(0))
+    worst = [
+        (r, h)
+        for r, h in pairs
+        if len(h) >= 2
+        and (c := max(h, key=lambda j: values[j])) in r
+        and all(values[c] < values[j] - 1e-9 for j in r if j != c)
+    ]
+    assert worst, "no B3 tuple with a worst c_H among 200 draws"
+    evals = cs.evaluate_pairs(world, master, worst, theta_star, prior, math.inf)
+    for ev in evals:
+        assert str(ev.classification.code) == "B3"
+        assert ev.belief_r.probs[k] == 0.0
+        assert ev.belief_h.probs[k] > 0.0

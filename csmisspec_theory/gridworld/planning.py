@@ -302,8 +302,21 @@ def _solve_chunk(
     return states, lengths, values
 
 
+MAX_DP_BYTES = 4 * 2**30
+"""Largest value-table workspace the exact DP allocates (4 GiB): it keeps ``horizon + 1`` tables
+of ``H·W`` values per parameter of a chunk for the rollout."""
+
+
 def _workspace(world: Gridworld, chunk: int) -> FloatArray:
-    return np.empty((world.horizon + 1) * world.n_states * max(chunk, 1), dtype=np.float64)
+    size = (world.horizon + 1) * world.n_states * max(chunk, 1)
+    if 8 * size > MAX_DP_BYTES:
+        raise InvalidArgumentError(
+            f"the exact DP needs (horizon + 1) × cells × chunk = {world.horizon + 1} × "
+            f"{world.n_states} × {max(chunk, 1)} float64 values ({8 * size / 2**30:.1f} GiB), "
+            f"more than {MAX_DP_BYTES / 2**30:.0f} GiB; use a shorter horizon, a smaller grid "
+            "or a smaller chunk_size"
+        )
+    return np.empty(size, dtype=np.float64)
 
 
 def _build(world: Gridworld, states: Sequence[int]) -> Trajectory:
