@@ -7,7 +7,8 @@ with ``python -m csmisspec_theory.proofs.proof_antisymmetry``, all of them with 
 (what ``csmisspec verify`` calls) or with ``pytest proofs``.
 
 Parts 1-5 are standalone: they do not import the package's implementation, so that they check
-the definitions, not the code.
+the definitions, not the code. Part 6 (``proof_small_worlds``) builds tiny worlds with the
+package and certifies the theorem on them exactly, cross-checking the package's numbers.
 """
 
 from __future__ import annotations
