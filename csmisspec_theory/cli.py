@@ -29,6 +29,9 @@ def _user_errors(func: F) -> F:
             return func(*args, **kwargs)
         except CsMisspecError as exc:
             raise click.ClickException(str(exc)) from None
+        except BrokenPipeError:  # the reader went away (e.g. `| head`): nothing to report
+            sys.stderr.close()
+            raise SystemExit(0) from None
         except OSError as exc:
             raise click.ClickException(
                 f"{exc.strerror or exc}: {exc.filename or ''}".strip()
