@@ -25,14 +25,23 @@ class Config:
     seed: int = 0
     k: int = 72
     beta: float = 1.0
+    theta_star_index: int | None = None  # None: the prior point nearest 225° (SPEC §2.4)
     per_class: int = 6
     a2_mode: str = "mirror"
     a3_mode: str = "independent"
 
 
+def _theta_star(prior: cs.Prior, config: Config) -> np.ndarray:
+    k = config.theta_star_index
+    index = cs.default_theta_star_index(config.k) if k is None else k
+    if not 0 <= index < prior.k:
+        raise cs.InvalidArgumentError(f"theta_star_index must be in 0..{prior.k - 1}, got {k}")
+    return np.array(prior.thetas[index])
+
+
 def main(config: Config) -> dict[str, dict[str, float]]:
     prior = cs.circle_prior(config.k)
-    theta_star = cs.default_theta_star(config.k)
+    theta_star = _theta_star(prior, config)
     setups = [
         setup_world(f"world {i}", w, prior, theta_star) for i, w in enumerate(cs.paper_gridworlds())
     ]
@@ -71,13 +80,19 @@ if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--seed", type=_nonnegative, default=0)
     parser.add_argument("--per-class", type=_nonnegative, default=6)
-    parser.add_argument("--beta", type=float, default=1.0)
+    parser.add_argument("--k", type=_nonnegative, default=72, help="points of the prior circle")
+    parser.add_argument("--beta", type=float, default=1.0, help="rationality")
+    parser.add_argument("--theta-star-index", type=_nonnegative, default=None)
     parser.add_argument("--smoke", action="store_true", help="a seconds-long run")
     args = parser.parse_args()
-    cfg = Config(seed=args.seed, per_class=args.per_class, beta=args.beta)
-    if args.smoke:
-        cfg = Config(seed=args.seed, k=24, per_class=2)
     try:
-        main(cfg)
+        cfg = Config(
+            seed=args.seed,
+            k=args.k,
+            beta=args.beta,
+            theta_star_index=args.theta_star_index,
+            per_class=args.per_class,
+        )
+        main(Config(seed=args.seed, k=24, per_class=2) if args.smoke else cfg)
     except cs.CsMisspecError as exc:  # a user mistake: one line, no traceback
         parser.exit(2, f"error: {exc}\n")
