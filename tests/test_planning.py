@@ -90,7 +90,9 @@ def test_dp_matches_brute_force(world: Gridworld, theta: list[float]) -> None:
     best, cells = brute_force(world, theta)
     traj = optimal_trajectory(world, theta)
     assert optimal_values(world, [theta])[0] == pytest.approx(best, abs=1e-9)
-    assert traj.return_under(theta) == pytest.approx(best, abs=1e-9)
+    # The tie rule accepts, at each step, an action up to 1e-9 below the best, so the rolled-out
+    # return may trail the optimum by up to horizon · 1e-9 (plus rounding).
+    assert traj.return_under(theta) == pytest.approx(best, abs=1e-9 * world.horizon + 1e-12)
     assert traj.cells == cells
 
 
