@@ -30,7 +30,12 @@ from csmisspec_theory.errors import InvalidArgumentError
 from csmisspec_theory.gridworld import Gridworld, Trajectory, master_choice_set
 from csmisspec_theory.gridworld import optimal_trajectories as _plans
 from csmisspec_theory.gridworld.evaluation import EvaluationBatch, evaluate_masks
-from csmisspec_theory.inference import Prior, linear_rewards, posterior_batch
+from csmisspec_theory.inference import (
+    Prior,
+    default_theta_star_index,
+    linear_rewards,
+    posterior_batch,
+)
 from csmisspec_theory.sampling import IndexPair, enumerate_pairs, sample_class_tuples
 
 __all__ = [
@@ -40,13 +45,42 @@ __all__ = [
     "evaluate_setup",
     "exact_enumeration",
     "goal_bias_tuple",
+    "nonnegative_int",
     "run_randomized",
     "setup_world",
+    "theta_star_at",
 ]
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 M = MisspecificationClass
+
+
+def theta_star_at(prior: Prior, index: int | None = None) -> FloatArray:
+    """The true parameters ``θ*``: row ``index`` of the prior's grid.
+
+    ``None`` is the default of SPEC §2.4, the point nearest 225° of a circle prior.
+
+    Raises:
+        InvalidArgumentError: For an index outside ``0 … K−1``.
+    """
+    k = default_theta_star_index(prior.k) if index is None else index
+    if isinstance(k, bool) or not isinstance(k, int | np.integer) or not 0 <= k < prior.k:
+        raise InvalidArgumentError(f"theta_star_index must be in 0..{prior.k - 1}, got {index!r}")
+    return np.array(prior.thetas[int(k)])
+
+
+def nonnegative_int(text: str) -> int:
+    """An ``argparse`` type for the experiment scripts: a non-negative integer."""
+    import argparse
+
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
+    return value
 
 
 @dataclass(frozen=True, eq=False)

@@ -47,12 +47,12 @@ from csmisspec_theory.experiment import (
     goal_bias_tuple,
     run_randomized,
     setup_world,
+    theta_star_at,
 )
 from csmisspec_theory.gridworld.evaluation import EvaluationBatch
 from csmisspec_theory.inference import (
     Prior,
     circle_prior,
-    default_theta_star_index,
 )
 from csmisspec_theory.sampling import sample_tuples
 from csmisspec_theory.symmetry import SymmetricDistribution
@@ -361,12 +361,7 @@ def reproduce(
     t_all = time.perf_counter()
     rng = np.random.default_rng(config.seed)
     prior = circle_prior(config.k, config.w_goal)
-    ts_index = (
-        default_theta_star_index(config.k)
-        if config.theta_star_index is None
-        else config.theta_star_index
-    )
-    theta_star = np.array(prior.thetas[ts_index])
+    theta_star = theta_star_at(prior, config.theta_star_index)
     world_list = list(paper_gridworlds() if worlds is None else worlds)
     gworld = goal_bias_gridworld() if goal_world is None else goal_world
     n_worlds = len(world_list)

@@ -11,10 +11,14 @@ from __future__ import annotations
 import argparse
 from dataclasses import dataclass
 
-import numpy as np
-
 import csmisspec_theory as cs
-from csmisspec_theory.experiment import evaluate_setup, goal_bias_tuple, setup_world
+from csmisspec_theory.experiment import (
+    evaluate_setup,
+    goal_bias_tuple,
+    nonnegative_int,
+    setup_world,
+    theta_star_at,
+)
 
 
 @dataclass(frozen=True)
@@ -26,17 +30,11 @@ class Config:
     theta_star_index: int | None = None  # None: the prior point nearest 225° (SPEC §2.4)
 
 
-def _theta_star(prior: cs.Prior, config: Config) -> np.ndarray:
-    k = config.theta_star_index
-    index = cs.default_theta_star_index(config.k) if k is None else k
-    if not 0 <= index < prior.k:
-        raise cs.InvalidArgumentError(f"theta_star_index must be in 0..{prior.k - 1}, got {k}")
-    return np.array(prior.thetas[index])
-
-
 def main(config: Config) -> dict[str, float | str]:
     prior = cs.circle_prior(config.k)
-    setup = setup_world("goal bias", cs.goal_bias_gridworld(), prior, _theta_star(prior, config))
+    setup = setup_world(
+        "goal bias", cs.goal_bias_gridworld(), prior, theta_star_at(prior, config.theta_star_index)
+    )
     robot, human = goal_bias_tuple(setup)
     res = evaluate_setup(setup, robot, human, prior, config.beta)
     out: dict[str, float | str] = {
@@ -50,18 +48,11 @@ def main(config: Config) -> dict[str, float | str]:
     return out
 
 
-def _nonnegative(text: str) -> int:
-    value = int(text)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
-    return value
-
-
 if __name__ == "__main__":
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--k", type=_nonnegative, default=72, help="points of the prior circle")
+    parser.add_argument("--k", type=nonnegative_int, default=72, help="points of the prior circle")
     parser.add_argument("--beta", type=float, default=1.0, help="rationality")
-    parser.add_argument("--theta-star-index", type=_nonnegative, default=None)
+    parser.add_argument("--theta-star-index", type=nonnegative_int, default=None)
     parser.add_argument("--smoke", action="store_true", help="a seconds-long run")
     args = parser.parse_args()
     try:
