@@ -40,8 +40,10 @@ from csmisspec_theory.sampling import IndexPair, enumerate_pairs, sample_class_t
 
 __all__ = [
     "ExactSummary",
+    "GoalBiasWorldCheck",
     "RandomizedRun",
     "WorldSetup",
+    "check_goal_bias_world",
     "evaluate_setup",
     "exact_enumeration",
     "goal_bias_tuple",
@@ -218,6 +220,78 @@ def goal_bias_tuple(setup: WorldSetup) -> tuple[BoolArray, BoolArray]:
     if not human.any():
         raise InvalidArgumentError("no master-set trajectory ends at the goal; goal bias needs one")
     return np.ones_like(human), human
+
+
+@dataclass(frozen=True)
+class GoalBiasWorldCheck:
+    """How a world measures up to SPEC §3's requirements for the goal-bias experiment.
+
+    Built by :func:`check_goal_bias_world`. The requirements: start and goal lava-free; every
+    goal-ending master trajectory crosses substantial lava (a lava count of at least 1); the
+    master set holds a lava-free trajectory that does not end at the goal; and under ``θ*`` the
+    best such trajectory beats every goal-ending one (so the goal-bias tuple is B2).
+
+    Attributes:
+        ends_clear: Whether the start and the goal cells are lava-free.
+        goal_ending: How many master trajectories end at the goal.
+        min_goal_lava: The least lava count among them (``inf`` when there are none).
+        lava_free: How many master trajectories are lava-free and do not end at the goal.
+        margin: The best true return among those lava-free trajectories minus the best among
+            the goal-ending ones (``-inf`` when there is no lava-free one, ``inf`` when there is
+            no goal-ending one).
+    """
+
+    ends_clear: bool
+    goal_ending: int
+    min_goal_lava: float
+    lava_free: int
+    margin: float
+
+    @property
+    def ok(self) -> bool:
+        """Whether every requirement holds (the margin must exceed the tie tolerance 1e-9)."""
+        return (
+            self.ends_clear
+            and self.goal_ending > 0
+            and self.min_goal_lava >= 1.0
+            and self.lava_free > 0
+            and self.margin > 1e-9
+        )
+
+
+def check_goal_bias_world(setup: WorldSetup) -> GoalBiasWorldCheck:
+    """Check a world against SPEC §3's requirements for the goal-bias experiment.
+
+    Use it to design a fifth world of your own: a world that passes makes the goal-bias tuple
+    (:func:`goal_bias_tuple`) class B2 with a lava-free alternative the biased human ignores.
+
+    Args:
+        setup: The world with its master set and true returns (:func:`setup_world`).
+
+    Returns:
+        The measured properties; ``.ok`` says whether all hold.
+
+    Examples:
+        >>> import csmisspec_theory as cs
+        >>> prior = cs.circle_prior()
+        >>> setup = setup_world("fifth", cs.goal_bias_gridworld(), prior, cs.default_theta_star())
+        >>> check = check_goal_bias_world(setup)
+        >>> check.ok, check.goal_ending, check.lava_free, round(check.min_goal_lava, 2)
+        (True, 4, 1, 3.93)
+    """
+    world = setup.world
+    goal = np.array([t.ends_at_goal for t in setup.master], dtype=bool)
+    lava = setup.features[:, 0]
+    free = ~goal & (lava == 0.0)
+    best_free = float(setup.values[free].max()) if free.any() else -math.inf
+    best_goal = float(setup.values[goal].max()) if goal.any() else -math.inf
+    return GoalBiasWorldCheck(
+        ends_clear=bool(world.lava[world.start] == 0.0 and world.lava[world.goal] == 0.0),
+        goal_ending=int(goal.sum()),
+        min_goal_lava=float(lava[goal].min()) if goal.any() else math.inf,
+        lava_free=int(free.sum()),
+        margin=best_free - best_goal if free.any() else -math.inf,
+    )
 
 
 @dataclass(frozen=True)

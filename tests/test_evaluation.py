@@ -166,14 +166,44 @@ def test_batching_never_changes_a_row(data: st.DataObject) -> None:
         assert batch[p].human_choice_index == master.index(batch[p].human_choice)
 
 
-def test_goal_bias_tuple_is_b2() -> None:
+def test_goal_bias_gives_claim_c8_by_direct_computation() -> None:
+    """Claim C8 in the fifth world, recomputed from SPEC §2.3 and §2.5 with plain numpy."""
     world = goal_bias_gridworld()
     prior = circle_prior()
+    ts = default_theta_star()
     master = master_choice_set(world, prior)
     human = [t for t in master if t.ends_at_goal]
-    ev = evaluate_pair(world, master, human, default_theta_star(), prior)
+    c_h = max(human, key=lambda t: t.return_under(ts))
+    thetas = prior.thetas
+
+    def belief(choice_set: list) -> np.ndarray:  # β = 1
+        feats = np.stack([t.features for t in choice_set])
+        log_lik = thetas @ c_h.features - np.logaddexp.reduce(thetas @ feats.T, axis=1)
+        unnorm = prior.weights * np.exp(log_lik - log_lik.max())
+        return unnorm / unnorm.sum()
+
+    def entropy(p: np.ndarray) -> float:
+        q = p[p > 0]
+        return float(-(q * np.log(q)).sum())
+
+    b_h, b_r = belief(human), belief(master)
+    plan_h = optimal_trajectory(world, b_h @ thetas)
+    plan_r = optimal_trajectory(world, b_r @ thetas)
+    entropy_change = entropy(b_h) - entropy(b_r)
+    regret = plan_h.return_under(ts) - plan_r.return_under(ts)
+
+    ev = evaluate_pair(world, master, human, ts, prior)
     assert ev.classification.code is MisspecificationClass.B2
-    assert ev.human_choice.ends_at_goal
+    assert ev.human_choice == c_h
+    assert ev.entropy_change == pytest.approx(entropy_change, abs=1e-12)
+    assert ev.regret == pytest.approx(regret, abs=1e-12)
+    assert entropy_change < 0  # C8: the misspecified robot is underconfident ...
+    assert regret > 0  # ... and does worse
+    # The mechanism the docs describe: with the correct C_H the mean parameters keep to the
+    # lava-free start; the robot that assumed the human could have done so follows c_H instead.
+    assert not plan_h.ends_at_goal
+    assert plan_h.features[0] == 0.0
+    assert plan_r == c_h
 
 
 def test_detectable_tuple_is_an_error() -> None:

@@ -8,7 +8,7 @@ set holds every trajectory that is optimal for some parameter of the prior.
 from __future__ import annotations
 
 from csmisspec_theory.gridworld.environments import (
-    GOAL_BIAS_BAND,
+    GOAL_BIAS_SEED,
     PAPER_SEEDS,
     goal_bias_gridworld,
     paper_gridworlds,
@@ -44,7 +44,7 @@ __all__ = [
     "ACTION_NAMES",
     "EVALUATION_TOL",
     "FEATURE_NAMES",
-    "GOAL_BIAS_BAND",
+    "GOAL_BIAS_SEED",
     "MASTER_SET_TOL",
     "PAPER_SEEDS",
     "Cell",
