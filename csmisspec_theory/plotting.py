@@ -63,7 +63,10 @@ def plot_trajectories(
     title: str = "",
     width: float = 1.6,
 ) -> None:
-    """Draw trajectories (cell paths) over the world's lava."""
+    """Draw trajectories (cell paths) over the world's lava, each end cell marked with a dot.
+
+    A trajectory that never leaves its cell (staying at the start) is drawn as a ring.
+    """
     plot_world(ax, world, title)
     palette = plt.get_cmap("viridis")
     for i, traj in enumerate(trajectories):
@@ -71,6 +74,11 @@ def plot_trajectories(
         color = colors[i] if colors is not None else palette(i / max(1, len(trajectories) - 1))
         jitter = 0.12 * (i - (len(trajectories) - 1) / 2) / max(1, len(trajectories))
         ax.plot(cells[:, 1] + jitter, cells[:, 0] + jitter, color=color, lw=width, alpha=0.9)
+        end = (cells[-1, 1] + jitter, cells[-1, 0] + jitter)
+        if (cells == cells[0]).all():  # it never moves: a ring around its cell
+            ax.plot(*end, "o", mfc="none", mec=color, ms=14, mew=2.2)
+        else:
+            ax.plot(*end, "o", color=color, ms=2.5 * width)
 
 
 def plot_belief(
@@ -233,7 +241,7 @@ def write_figures(
 
     gm = goal_setup.master
     only_robot = [t for t in gm if not t.ends_at_goal]
-    fig, axes = plt.subplots(1, 4, figsize=(12.4, 3.4))
+    fig, axes = plt.subplots(1, 5, figsize=(15.5, 3.4))
     plot_trajectories(axes[0], goal_setup.world, [t for t in gm if t.ends_at_goal], title="C_H")
     plot_trajectories(
         axes[1],
@@ -245,7 +253,8 @@ def write_figures(
     plot_trajectories(
         axes[2], goal_setup.world, [gm[goal.human_choice[0]]], colors=["k"], title="feedback c_H"
     )
-    plot_belief(axes[3], goal.probs_r[0], prior, theta_star, "P(θ | c_H, C_R)")
+    plot_belief(axes[3], goal.probs_h[0], prior, theta_star, "P(θ | c_H, C_H) (correct)")
+    plot_belief(axes[4], goal.probs_r[0], prior, theta_star, "P(θ | c_H, C_R) (robot's)")
     fig.suptitle(
         f"Goal bias: {goal.codes[0]}, ΔH = {goal.entropy_change[0]:.3f}, "
         f"regret = {goal.regret[0]:.3f} (paper's Figs. 9–10: −0.614, 0.666)",
