@@ -115,3 +115,43 @@ def test_every_snippet_exists() -> None:
                 continue  # written at build time by docs/hooks/reproduction.py
             path = target.split(":", 1)[0]  # "file.py:section" includes a section
             assert (ROOT / path).is_file(), f"{page.relative_to(ROOT)} includes {target}"
+
+
+def test_goal_bias_figures_quoted_in_the_prose_are_current(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    """The C8 figures the README and the pages quote are what the code computes now."""
+    import runpy
+
+    from csmisspec_theory.experiment import evaluate_setup, goal_bias_tuple, setup_world
+
+    prior = cs.circle_prior()
+    setup = setup_world("g", cs.goal_bias_gridworld(), prior, cs.default_theta_star())
+    robot, human = goal_bias_tuple(setup)
+    res = evaluate_setup(setup, robot, human, prior, 1.0)
+    at_two = evaluate_setup(setup, robot, human, prior, 2.0)
+    scan_module = runpy.run_path(str(ROOT / "experiments" / "goal_bias_worlds.py"))
+    scan = scan_module["main"](scan_module["Config"]())
+    capsys.readouterr()
+    assert scan.most_negative == cs.gridworld.GOAL_BIAS_SEED
+    figures = {
+        "ΔH": f"{res.entropy_change[0]:.3f}".replace("-", "−"),
+        "regret": f"{res.regret[0]:.3f}",
+        "mean lava R": f"{res.mean_r[0, 0]:.2f}".replace("-", "−"),
+        "mean lava H": f"{res.mean_h[0, 0]:.2f}".replace("-", "−"),
+        "ΔH at β = 2": f"+{at_two.entropy_change[0]:.3f}",
+        "valid": f"{scan.valid} worlds",
+        "both": f"both hold in {len(scan.c8)}",
+        "regret > 0": f"positive in {scan.regret_positive}",
+        "ΔH < 0": f"negative in {scan.entropy_negative}",
+    }
+    page = (DOCS / "reproduction" / "index.md").read_text(encoding="utf-8")
+    flat = " ".join(page.split())
+    for name, text in figures.items():
+        assert " ".join(text.split()) in flat, (name, text)
+    readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
+    assert f"of {scan.valid} random 10 × 10 worlds" in readme
+    assert f"requirements, {len(scan.c8)} show it" in readme
+    assert f"{figures['ΔH']} and {figures['regret']} against" in readme
+    conventions = " ".join((DOCS / "explanation" / "conventions.md").read_text().split())
+    assert f"{len(scan.c8)} of the {scan.valid} show it" in conventions

@@ -14,7 +14,14 @@ from click.testing import CliRunner
 
 import csmisspec_theory as cs
 from csmisspec_theory.cli import main
-from csmisspec_theory.experiment import evaluate_setup, exact_enumeration, setup_world
+from csmisspec_theory.experiment import (
+    WorldSetup,
+    check_goal_bias_world,
+    evaluate_setup,
+    exact_enumeration,
+    goal_bias_tuple,
+    setup_world,
+)
 from csmisspec_theory.plotting import FIGURES
 from csmisspec_theory.reproduce import ReproductionConfig, reproduce
 
@@ -83,10 +90,8 @@ def test_pngs_open(smoke_dir: Path) -> None:
 def test_exact_claims_hold_and_every_claim_is_decided(smoke_dir: Path) -> None:
     claims = json.loads((smoke_dir / "claims.json").read_text())
     assert set(claims) == {f"C{i}" for i in range(1, 10)}
-    for cid in ("C1", "C2", "C3", "C7", "C9"):
+    for cid in ("C1", "C2", "C3", "C7", "C8", "C9"):
         assert claims[cid]["holds"] is True, (cid, claims[cid]["value"])
-    # C8's structural part: the goal-bias tuple is B2 (the signs are reported, see claims.md).
-    assert claims["C8"]["value"]["class"] == "B2"
     for c in claims.values():
         assert c["holds"] in (True, False)
         assert c["statistic"]
@@ -187,7 +192,8 @@ def test_exact_enumeration_matches_brute_force() -> None:
 
 
 @pytest.mark.parametrize(
-    "script", ["randomized_classes.py", "goal_bias.py", "exact_enumeration.py"]
+    "script",
+    ["randomized_classes.py", "goal_bias.py", "goal_bias_worlds.py", "exact_enumeration.py"],
 )
 def test_experiment_scripts_smoke(script: str, monkeypatch: pytest.MonkeyPatch, capsys) -> None:
     monkeypatch.setattr(sys, "argv", [script, "--smoke"])
@@ -250,6 +256,8 @@ def test_c9_uses_its_own_swap_closed_a3_tuples(smoke_dir: Path) -> None:
         ("exact_enumeration.py", ["--n", "0"], "n must be between 1 and 12"),
         ("exact_enumeration.py", ["--n", "13"], "n must be between 1 and 12"),
         ("goal_bias.py", ["--beta", "-1"], "beta"),
+        ("goal_bias_worlds.py", ["--size", "1"], "size must be at least 2"),
+        ("goal_bias_worlds.py", ["--horizon", "0"], "horizon must be an integer >= 1"),
         ("randomized_classes.py", ["--seed", "-1"], "non-negative"),
     ],
 )
@@ -263,3 +271,57 @@ def test_experiment_scripts_reject_bad_input_in_one_line(
     err = capsys.readouterr().err
     assert message in err
     assert "Traceback" not in err
+
+
+def test_goal_bias_world_scan_finds_the_packaged_world(
+    monkeypatch: pytest.MonkeyPatch, capsys
+) -> None:
+    """The scan's world of seed GOAL_BIAS_SEED is the packaged fifth world, and shows C8."""
+    scan_path = EXPERIMENTS / "goal_bias_worlds.py"
+    module = runpy.run_path(str(scan_path))
+    seed = cs.gridworld.GOAL_BIAS_SEED
+    world = module["world_at"](seed, 10, 10)
+    assert np.array_equal(world.lava, cs.goal_bias_gridworld().lava)
+    assert world.horizon == cs.goal_bias_gridworld().horizon
+    scan = module["main"](module["Config"](first_seed=seed - 2, seeds=5))
+    assert [row[0] for row in scan.c8] == [seed]
+    assert scan.most_negative == seed
+    assert 0 < len(scan.c8) <= scan.regret_positive <= scan.valid <= scan.scanned == 5
+    assert f"seed {seed}" in capsys.readouterr().out
+
+
+def _setup(world: cs.Gridworld) -> WorldSetup:
+    prior = cs.circle_prior()
+    return setup_world("w", world, prior, cs.default_theta_star())
+
+
+def test_check_goal_bias_world_on_the_fifth_and_a_paper_world() -> None:
+    fifth = check_goal_bias_world(_setup(cs.goal_bias_gridworld()))
+    assert fifth.ok
+    assert fifth.ends_clear
+    # by hand: staying at the start earns −10√½; the best goal path earns 2 − √½(10 + L_min)
+    assert fifth.margin == pytest.approx(-2 + np.sqrt(0.5) * fifth.min_goal_lava, abs=1e-9)
+    # SPEC §3: impossible on a 20 × 20 paper world with horizon 35
+    paper = check_goal_bias_world(_setup(cs.paper_gridworlds()[0]))
+    assert not paper.ok
+    assert paper.margin < 0 or paper.lava_free == 0
+
+
+def test_check_goal_bias_world_reports_each_failure() -> None:
+    lava = np.zeros((3, 3))
+    lava[0, 0] = 0.5
+    hot_start = check_goal_bias_world(_setup(cs.Gridworld(lava, horizon=2)))
+    assert not hot_start.ends_clear
+    assert not hot_start.ok
+    # goal out of reach within the horizon: no goal-ending trajectory at all
+    far = check_goal_bias_world(_setup(cs.Gridworld(np.zeros((4, 4)), horizon=2)))
+    assert far.goal_ending == 0
+    assert far.min_goal_lava == np.inf
+    assert not far.ok
+    # lava-free everywhere: the goal path has no lava (L < 1)
+    clear = check_goal_bias_world(_setup(cs.Gridworld(np.zeros((3, 3)), horizon=2)))
+    assert clear.goal_ending > 0
+    assert clear.min_goal_lava == 0.0
+    assert not clear.ok
+    with pytest.raises(cs.InvalidArgumentError, match="no master-set trajectory ends at the goal"):
+        goal_bias_tuple(_setup(cs.Gridworld(np.zeros((4, 4)), horizon=2)))
