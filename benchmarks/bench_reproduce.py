@@ -1,0 +1,45 @@
+"""End-to-end time of ``csmisspec reproduce`` in a fresh process, figures included.
+
+Run: .venv/bin/python benchmarks/bench_reproduce.py
+Three runs, each a new interpreter (start-up and imports counted): the paper configuration
+alone (6 tuples per class and world, no large run, no exact mode), the default run (adds the
+1,000-tuples-per-class large run and exact mode n = 8), and the default run with exact mode
+n = 10 (about a million ordered pairs per world). The issue's targets: ≤ 10 s and ≤ 60 s.
+Prints the wall time and the per-stage timings that the run records in ``metadata.json``.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+RUNS = {
+    "paper configuration (6 per class, figures)": ["--samples", "0", "--exact-n", "0"],
+    "default (adds 1,000-per-class large run, exact n = 8)": [],
+    "default with exact n = 10": ["--exact-n", "10"],
+}
+
+
+def main() -> None:
+    exe = shutil.which("csmisspec", path=str(Path(sys.executable).parent))
+    command = [exe] if exe else [sys.executable, "-m", "csmisspec_theory.cli"]
+    for label, args in RUNS.items():
+        with tempfile.TemporaryDirectory() as tmp:
+            out = Path(tmp) / "results"
+            start = time.perf_counter()
+            subprocess.run([*command, "reproduce", "--out", str(out), *args], check=True,
+                           stdout=subprocess.DEVNULL)  # fmt: skip
+            wall = time.perf_counter() - start
+            stages = json.loads((out / "metadata.json").read_text())["timings_seconds"]
+        detail = ", ".join(f"{name} {sec:.2f}" for name, sec in stages.items() if name != "total")
+        print(f"{label}: {wall:.2f} s wall in a fresh process")
+        print(f"    stages (s): {detail}")
+
+
+if __name__ == "__main__":
+    main()
