@@ -4,13 +4,20 @@ Draws tuples of each class A1 A2 A3 B2 B3 in each world, evaluates entropy chang
 and prints the per-class summary (the paper's Tables 2-4 and Figs. 4-5 come from this run;
 ``csmisspec reproduce`` writes them all to files).
 
-    python experiments/randomized_classes.py [--per-class 6] [--seed 0] [--smoke]
+    python experiments/randomized_classes.py [--per-class 6] [--seed 0] [--worlds 0 1 2 3]
+        [--lava FILE ...] [--a2-mode mirror|independent] [--a3-mode independent|symmetric]
+        [--smoke]
+
+``--worlds`` picks among the four paper worlds; ``--lava`` adds worlds of your own from lava
+grid files (``cs.load_lava``: ``.npy`` or whitespace-separated text), 20 × 20 or any size, with
+the paper's horizon 35, start at the upper left and goal at the lower right.
 """
 
 from __future__ import annotations
 
 import argparse
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 
@@ -27,24 +34,37 @@ class Config:
     beta: float = 1.0
     theta_star_index: int | None = None  # None: the prior point nearest 225° (SPEC §2.4)
     per_class: int = 6
-    a2_mode: str = "mirror"
-    a3_mode: str = "independent"
+    a2_mode: Literal["mirror", "independent"] = "mirror"
+    a3_mode: Literal["independent", "symmetric"] = "independent"
+    worlds: tuple[int, ...] = (0, 1, 2, 3)  # indices into cs.paper_gridworlds()
+    lava_files: tuple[str, ...] = ()  # worlds of your own, horizon 35
+
+
+def environments(config: Config) -> list[tuple[str, cs.Gridworld]]:
+    """The named worlds of a configuration: the chosen paper worlds, then the lava files."""
+    paper = cs.paper_gridworlds()
+    for i in config.worlds:
+        if not 0 <= i < len(paper):
+            raise cs.InvalidArgumentError(f"world indices must be 0 to {len(paper) - 1}, got {i}")
+    named = [(f"world {i}", paper[i]) for i in config.worlds]
+    named += [(path, cs.Gridworld(cs.load_lava(path), horizon=35)) for path in config.lava_files]
+    if not named:
+        raise cs.InvalidArgumentError("no world chosen: give --worlds and/or --lava")
+    return named
 
 
 def main(config: Config) -> dict[str, dict[str, float]]:
     prior = cs.circle_prior(config.k)
     theta_star = theta_star_at(prior, config.theta_star_index)
-    setups = [
-        setup_world(f"world {i}", w, prior, theta_star) for i, w in enumerate(cs.paper_gridworlds())
-    ]
+    setups = [setup_world(name, w, prior, theta_star) for name, w in environments(config)]
     run = run_randomized(
         setups,
         prior,
         config.beta,
         np.random.default_rng(config.seed),
         per_class=config.per_class,
-        a2=config.a2_mode,  # type: ignore[arg-type]
-        a3=config.a3_mode,  # type: ignore[arg-type]
+        a2=config.a2_mode,
+        a3=config.a3_mode,
     )
     summary: dict[str, dict[str, float]] = {}
     print(f"{'class':6} {'N':>4} {'mean ΔH':>9} {'median ΔH':>10} {'mean regret':>12}")
@@ -68,16 +88,24 @@ if __name__ == "__main__":
     parser.add_argument("--k", type=nonnegative_int, default=72, help="points of the prior circle")
     parser.add_argument("--beta", type=float, default=1.0, help="rationality")
     parser.add_argument("--theta-star-index", type=nonnegative_int, default=None)
-    parser.add_argument("--smoke", action="store_true", help="a seconds-long run")
+    parser.add_argument("--worlds", type=nonnegative_int, nargs="*", default=[0, 1, 2, 3])
+    parser.add_argument("--lava", nargs="*", default=[], help="lava grid files of your own")
+    parser.add_argument("--a2-mode", choices=["mirror", "independent"], default="mirror")
+    parser.add_argument("--a3-mode", choices=["independent", "symmetric"], default="independent")
+    parser.add_argument("--smoke", action="store_true", help="a seconds-long run (K = 24, 2)")
     args = parser.parse_args()
     try:
         cfg = Config(
             seed=args.seed,
-            k=args.k,
+            k=24 if args.smoke else args.k,
             beta=args.beta,
             theta_star_index=args.theta_star_index,
-            per_class=args.per_class,
+            per_class=2 if args.smoke else args.per_class,
+            a2_mode=args.a2_mode,
+            a3_mode=args.a3_mode,
+            worlds=tuple(args.worlds),
+            lava_files=tuple(args.lava),
         )
-        main(Config(seed=args.seed, k=24, per_class=2) if args.smoke else cfg)
-    except cs.CsMisspecError as exc:  # a user mistake: one line, no traceback
+        main(cfg)
+    except (cs.CsMisspecError, OSError) as exc:  # a user mistake: one line, no traceback
         parser.exit(2, f"error: {exc}\n")
