@@ -259,6 +259,10 @@ def test_c9_uses_its_own_swap_closed_a3_tuples(smoke_dir: Path) -> None:
         ("goal_bias_worlds.py", ["--size", "1"], "size must be at least 2"),
         ("goal_bias_worlds.py", ["--horizon", "0"], "horizon must be an integer >= 1"),
         ("randomized_classes.py", ["--seed", "-1"], "non-negative"),
+        ("randomized_classes.py", ["--worlds", "7"], "world indices must be 0 to 3, got 7"),
+        ("randomized_classes.py", ["--worlds"], "no world chosen"),
+        ("randomized_classes.py", ["--lava", "missing.npy"], "No such file"),
+        ("goal_bias.py", ["--lava", "missing.txt"], "No such file"),
     ],
 )
 def test_experiment_scripts_reject_bad_input_in_one_line(
@@ -325,3 +329,24 @@ def test_check_goal_bias_world_reports_each_failure() -> None:
     assert not clear.ok
     with pytest.raises(cs.InvalidArgumentError, match="no master-set trajectory ends at the goal"):
         goal_bias_tuple(_setup(cs.Gridworld(np.zeros((4, 4)), horizon=2)))
+
+
+def test_experiment_scripts_take_worlds_of_your_own(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys
+) -> None:
+    """A lava file of the packaged fifth world gives the packaged numbers; one paper world too."""
+    fifth = tmp_path / "fifth.npy"
+    cs.save_lava(fifth, cs.goal_bias_gridworld().lava)
+    module = runpy.run_path(str(EXPERIMENTS / "goal_bias.py"))
+    own = module["main"](module["Config"](lava_file=str(fifth), horizon=10))
+    packaged = module["main"](module["Config"]())
+    assert own == packaged
+    assert capsys.readouterr().out.count("SPEC §3 requirements met") == 2
+
+    paper = tmp_path / "w2.txt"
+    cs.save_lava(paper, cs.paper_gridworlds()[2].lava)
+    module = runpy.run_path(str(EXPERIMENTS / "randomized_classes.py"))
+    config = module["Config"]
+    by_file = module["main"](config(k=24, per_class=2, worlds=(), lava_files=(str(paper),)))
+    by_index = module["main"](config(k=24, per_class=2, worlds=(2,)))
+    assert by_file == by_index
