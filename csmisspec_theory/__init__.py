@@ -52,6 +52,7 @@ from csmisspec_theory.gridworld import (
     paper_gridworlds,
     rollout,
     save_lava,
+    seeded_gridworld,
 )
 from csmisspec_theory.inference import (
     ARGMAX_TOL,
@@ -140,6 +141,7 @@ __all__ = [
     "sample_class_tuples",
     "sample_tuples",
     "save_lava",
+    "seeded_gridworld",
     "swap",
     "symmetrized",
     "true_return",

@@ -20,6 +20,7 @@ from csmisspec_theory.gridworld import (
     master_choice_set,
     paper_gridworlds,
     save_lava,
+    seeded_gridworld,
 )
 from csmisspec_theory.inference import circle_prior, default_theta_star
 from csmisspec_theory.strategies._grid import gridworlds, lava_grids
@@ -259,6 +260,25 @@ def test_paper_gridworlds_are_fixed() -> None:
     assert len({w.lava.tobytes() for w in first}) == 4
     for world in first:  # a master set rich enough for the randomised experiments
         assert len(master_choice_set(world, circle_prior())) >= 6
+
+
+def test_seeded_gridworld_is_the_recipe_of_the_builtin_worlds() -> None:
+    from csmisspec_theory.gridworld import GOAL_BIAS_SEED, PAPER_SEEDS, generate_lava
+
+    for seed, world in zip(PAPER_SEEDS, paper_gridworlds(), strict=True):
+        assert np.array_equal(seeded_gridworld(seed).lava, world.lava)
+    fifth = goal_bias_gridworld()
+    own = seeded_gridworld(GOAL_BIAS_SEED, (10, 10), horizon=10)
+    assert np.array_equal(own.lava, fifth.lava)
+    assert (own.horizon, own.start, own.goal) == (fifth.horizon, fifth.start, fifth.goal)
+    # the recipe, spelled out: the generator's defaults, the two corners cleared
+    lava = generate_lava((6, 9), rng=np.random.default_rng(11), clear=[(0, 0), (5, 8)])
+    world = seeded_gridworld(11, (6, 9), horizon=7)
+    assert np.array_equal(world.lava, lava)
+    assert (world.horizon, world.goal) == (7, (5, 8))
+    for bad in (-1, 1.5, True, "3"):
+        with pytest.raises(InvalidArgumentError, match="seed must be a non-negative integer"):
+            seeded_gridworld(bad)  # type: ignore[arg-type]
 
 
 def test_goal_bias_world_properties() -> None:

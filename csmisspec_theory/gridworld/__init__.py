@@ -12,6 +12,7 @@ from csmisspec_theory.gridworld.environments import (
     PAPER_SEEDS,
     goal_bias_gridworld,
     paper_gridworlds,
+    seeded_gridworld,
 )
 from csmisspec_theory.gridworld.evaluation import (
     EVALUATION_TOL,
@@ -65,4 +66,5 @@ __all__ = [
     "paper_gridworlds",
     "rollout",
     "save_lava",
+    "seeded_gridworld",
 ]
