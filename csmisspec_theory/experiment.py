@@ -17,21 +17,25 @@ last bit (the anti-symmetry behind Theorem 1).
 
 from __future__ import annotations
 
+import argparse
+import dataclasses
 import math
-from collections.abc import Callable, Sequence
+import sys
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal, TypeVar
 
 import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.choices import PAPER_CLASSES, MisspecificationClass, classify_masks
-from csmisspec_theory.errors import InvalidArgumentError
+from csmisspec_theory.errors import CsMisspecError, InvalidArgumentError
 from csmisspec_theory.gridworld import Gridworld, Trajectory, master_choice_set
 from csmisspec_theory.gridworld import optimal_trajectories as _plans
-from csmisspec_theory.gridworld.evaluation import EvaluationBatch, evaluate_masks
+from csmisspec_theory.gridworld.evaluation import EVALUATION_TOL, EvaluationBatch, evaluate_masks
 from csmisspec_theory.inference import (
     Prior,
+    _check_beta,
     default_theta_star_index,
     linear_rewards,
     posterior_batch,
@@ -49,11 +53,15 @@ __all__ = [
     "goal_bias_tuple",
     "nonnegative_int",
     "run_randomized",
+    "run_script",
+    "script_config",
+    "script_parser",
     "setup_world",
     "theta_star_at",
 ]
 
 FloatArray = npt.NDArray[np.float64]
+_C = TypeVar("_C")
 BoolArray = npt.NDArray[np.bool_]
 M = MisspecificationClass
 
@@ -74,8 +82,6 @@ def theta_star_at(prior: Prior, index: int | None = None) -> FloatArray:
 
 def nonnegative_int(text: str) -> int:
     """An ``argparse`` type for the experiment scripts: a non-negative integer."""
-    import argparse
-
     try:
         value = int(text)
     except ValueError:
@@ -83,6 +89,71 @@ def nonnegative_int(text: str) -> int:
     if value < 0:
         raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
     return value
+
+
+def script_parser(description: str) -> argparse.ArgumentParser:
+    """An argument parser with the options every experiment script has, all unset by default.
+
+    ``--k``, ``--beta``, ``--theta-star-index`` (SPEC §2.4: they are parameters of every
+    experiment) and ``--smoke``. Unset options are ``None``, so that :func:`script_config` can
+    tell an option given on the command line from a default.
+    """
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--k", type=nonnegative_int, help="points of the prior circle (72)")
+    parser.add_argument("--beta", type=float, help="rationality β (1.0)")
+    parser.add_argument(
+        "--theta-star-index",
+        type=nonnegative_int,
+        help="index of θ* in the prior (default: the point nearest 225°)",
+    )
+    parser.add_argument(
+        "--smoke", action="store_true", help="a seconds-long preset; explicit options still apply"
+    )
+    return parser
+
+
+def script_config(cls: Callable[..., _C], args: argparse.Namespace, smoke: Mapping[str, Any]) -> _C:
+    """An experiment script's typed configuration from its parsed options.
+
+    For each field of the dataclass ``cls``: the option given on the command line wins (a list
+    becomes a tuple); an option left unset takes the ``smoke`` preset's value under ``--smoke``,
+    and the configuration's default otherwise. A given ``beta`` is checked at once.
+    """
+    values: dict[str, Any] = {}
+    for field in dataclasses.fields(cls):  # type: ignore[arg-type]
+        given = getattr(args, field.name, None)
+        if given is not None:
+            values[field.name] = tuple(given) if isinstance(given, list) else given
+        elif getattr(args, "smoke", False) and field.name in smoke:
+            values[field.name] = smoke[field.name]
+    if "beta" in values:  # checked before any work, as the posterior would check it
+        _check_beta(values["beta"])
+    return cls(**values)
+
+
+def run_script(
+    parser: argparse.ArgumentParser,
+    cls: Callable[..., _C],
+    main: Callable[[_C], object],
+    *,
+    smoke: Mapping[str, Any],
+    argv: Sequence[str] | None = None,
+) -> None:
+    """Parse, configure and run an experiment script; a user mistake exits 2 with one line.
+
+    A :class:`~csmisspec_theory.errors.CsMisspecError` or an ``OSError`` (a missing file, say)
+    is printed as ``error: …`` on stderr without a traceback.
+    """
+    args = parser.parse_args(argv)
+    try:
+        main(script_config(cls, args, smoke))
+    except CsMisspecError as exc:
+        parser.exit(2, f"error: {exc}\n")
+    except BrokenPipeError:  # the reader went away (e.g. `| head`): nothing to report
+        sys.stderr.close()
+        raise SystemExit(0) from None
+    except OSError as exc:
+        parser.exit(2, f"error: {exc.strerror or exc}: {exc.filename or ''}".strip() + "\n")
 
 
 @dataclass(frozen=True, eq=False)
@@ -249,13 +320,13 @@ class GoalBiasWorldCheck:
 
     @property
     def ok(self) -> bool:
-        """Whether every requirement holds (the margin must exceed the tie tolerance 1e-9)."""
+        """Whether every requirement holds (the margin must exceed the tie tolerance)."""
         return (
             self.ends_clear
             and self.goal_ending > 0
             and self.min_goal_lava >= 1.0
             and self.lava_free > 0
-            and self.margin > 1e-9
+            and self.margin > EVALUATION_TOL
         )
 
 

@@ -16,14 +16,18 @@ from csmisspec_theory.experiment import (
     ExactSummary,
     exact_enumeration,
     nonnegative_int,
+    run_script,
+    script_parser,
     setup_world,
     theta_star_at,
 )
 
+SMOKE = {"k": 24, "n": 5}  # the --smoke preset
+
 
 @dataclass(frozen=True)
 class Config:
-    """Typed configuration of this experiment (the seed, prior size K, rationality β, …)."""
+    """Typed configuration of this experiment (prior size K, rationality β, θ*, n)."""
 
     k: int = 72
     beta: float = 1.0
@@ -33,6 +37,13 @@ class Config:
     def __post_init__(self) -> None:
         if not 1 <= self.n <= 12:
             raise cs.InvalidArgumentError(f"n must be between 1 and 12, got {self.n}")
+
+
+def parser() -> argparse.ArgumentParser:
+    """The script's options."""
+    p = script_parser(__doc__.split("\n")[0])
+    p.add_argument("--n", type=nonnegative_int, help="master elements, 1-12 (10)")
+    return p
 
 
 def main(config: Config) -> list[ExactSummary]:
@@ -53,15 +64,4 @@ def main(config: Config) -> list[ExactSummary]:
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--n", type=nonnegative_int, default=10, help="master elements (1-12)")
-    parser.add_argument("--k", type=nonnegative_int, default=72, help="points of the prior circle")
-    parser.add_argument("--beta", type=float, default=1.0, help="rationality")
-    parser.add_argument("--theta-star-index", type=nonnegative_int, default=None)
-    parser.add_argument("--smoke", action="store_true", help="a seconds-long run")
-    args = parser.parse_args()
-    try:
-        cfg = Config(k=args.k, beta=args.beta, theta_star_index=args.theta_star_index, n=args.n)
-        main(Config(k=24, n=5) if args.smoke else cfg)
-    except cs.CsMisspecError as exc:  # a user mistake: one line, no traceback
-        parser.exit(2, f"error: {exc}\n")
+    run_script(parser(), Config, main, smoke=SMOKE)

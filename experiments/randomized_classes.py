@@ -22,12 +22,22 @@ from typing import Literal
 import numpy as np
 
 import csmisspec_theory as cs
-from csmisspec_theory.experiment import nonnegative_int, run_randomized, setup_world, theta_star_at
+from csmisspec_theory.experiment import (
+    nonnegative_int,
+    run_randomized,
+    run_script,
+    script_parser,
+    setup_world,
+    theta_star_at,
+)
+from csmisspec_theory.gridworld import PAPER_SEEDS
+
+SMOKE = {"k": 24, "per_class": 2}  # the --smoke preset
 
 
 @dataclass(frozen=True)
 class Config:
-    """Typed configuration of this experiment (the seed, prior size K, rationality β, …)."""
+    """Typed configuration of this experiment (seed, K, β, θ*, tuples, worlds, A2/A3 modes)."""
 
     seed: int = 0
     k: int = 72
@@ -37,19 +47,37 @@ class Config:
     a2_mode: Literal["mirror", "independent"] = "mirror"
     a3_mode: Literal["independent", "symmetric"] = "independent"
     worlds: tuple[int, ...] = (0, 1, 2, 3)  # indices into cs.paper_gridworlds()
-    lava_files: tuple[str, ...] = ()  # worlds of your own, horizon 35
+    lava: tuple[str, ...] = ()  # lava files: worlds of your own, horizon 35
+
+    def __post_init__(self) -> None:
+        if not self.worlds and not self.lava:
+            raise cs.InvalidArgumentError("no world chosen: give --worlds and/or --lava")
+        for i in self.worlds:
+            if not 0 <= i < len(PAPER_SEEDS):
+                raise cs.InvalidArgumentError(
+                    f"world indices must be 0 to {len(PAPER_SEEDS) - 1}, got {i}"
+                )
+        if len(set(self.worlds)) < len(self.worlds) or len(set(self.lava)) < len(self.lava):
+            raise cs.InvalidArgumentError("a world is chosen twice; name each world once")
+
+
+def parser() -> argparse.ArgumentParser:
+    """The script's options."""
+    p = script_parser(__doc__.split("\n")[0])
+    p.add_argument("--seed", type=nonnegative_int, help="the sampler's seed (0)")
+    p.add_argument("--per-class", type=nonnegative_int, help="tuples per class and world (6)")
+    p.add_argument("--worlds", type=nonnegative_int, nargs="*", help="paper worlds (0 1 2 3)")
+    p.add_argument("--lava", nargs="*", help="lava grid files: worlds of your own")
+    p.add_argument("--a2-mode", choices=["mirror", "independent"], help="(mirror)")
+    p.add_argument("--a3-mode", choices=["independent", "symmetric"], help="(independent)")
+    return p
 
 
 def environments(config: Config) -> list[tuple[str, cs.Gridworld]]:
     """The named worlds of a configuration: the chosen paper worlds, then the lava files."""
     paper = cs.paper_gridworlds()
-    for i in config.worlds:
-        if not 0 <= i < len(paper):
-            raise cs.InvalidArgumentError(f"world indices must be 0 to {len(paper) - 1}, got {i}")
     named = [(f"world {i}", paper[i]) for i in config.worlds]
-    named += [(path, cs.Gridworld(cs.load_lava(path), horizon=35)) for path in config.lava_files]
-    if not named:
-        raise cs.InvalidArgumentError("no world chosen: give --worlds and/or --lava")
+    named += [(path, cs.Gridworld(cs.load_lava(path), horizon=35)) for path in config.lava]
     return named
 
 
@@ -82,30 +110,4 @@ def main(config: Config) -> dict[str, dict[str, float]]:
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--seed", type=nonnegative_int, default=0)
-    parser.add_argument("--per-class", type=nonnegative_int, default=6)
-    parser.add_argument("--k", type=nonnegative_int, default=72, help="points of the prior circle")
-    parser.add_argument("--beta", type=float, default=1.0, help="rationality")
-    parser.add_argument("--theta-star-index", type=nonnegative_int, default=None)
-    parser.add_argument("--worlds", type=nonnegative_int, nargs="*", default=[0, 1, 2, 3])
-    parser.add_argument("--lava", nargs="*", default=[], help="lava grid files of your own")
-    parser.add_argument("--a2-mode", choices=["mirror", "independent"], default="mirror")
-    parser.add_argument("--a3-mode", choices=["independent", "symmetric"], default="independent")
-    parser.add_argument("--smoke", action="store_true", help="a seconds-long run (K = 24, 2)")
-    args = parser.parse_args()
-    try:
-        cfg = Config(
-            seed=args.seed,
-            k=24 if args.smoke else args.k,
-            beta=args.beta,
-            theta_star_index=args.theta_star_index,
-            per_class=2 if args.smoke else args.per_class,
-            a2_mode=args.a2_mode,
-            a3_mode=args.a3_mode,
-            worlds=tuple(args.worlds),
-            lava_files=tuple(args.lava),
-        )
-        main(cfg)
-    except (cs.CsMisspecError, OSError) as exc:  # a user mistake: one line, no traceback
-        parser.exit(2, f"error: {exc}\n")
+    run_script(parser(), Config, main, smoke=SMOKE)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import runpy
 import sys
@@ -15,6 +16,7 @@ from click.testing import CliRunner
 import csmisspec_theory as cs
 from csmisspec_theory.cli import main
 from csmisspec_theory.experiment import (
+    GoalBiasWorldCheck,
     WorldSetup,
     check_goal_bias_world,
     evaluate_setup,
@@ -92,6 +94,12 @@ def test_exact_claims_hold_and_every_claim_is_decided(smoke_dir: Path) -> None:
     assert set(claims) == {f"C{i}" for i in range(1, 10)}
     for cid in ("C1", "C2", "C3", "C7", "C8", "C9"):
         assert claims[cid]["holds"] is True, (cid, claims[cid]["value"])
+    # C8 also reports the paper's sign reading that explains C4 (ΔH negated), and it fails there
+    c8 = claims["C8"]
+    assert c8["with_opposite_sign_convention"] == {
+        "class B2, ΔH < 0, regret > 0": c8["value"]["entropy_change"] > 0
+    }
+    assert "selected for this outcome" in c8["note"]
     for c in claims.values():
         assert c["holds"] in (True, False)
         assert c["statistic"]
@@ -256,13 +264,19 @@ def test_c9_uses_its_own_swap_closed_a3_tuples(smoke_dir: Path) -> None:
         ("exact_enumeration.py", ["--n", "0"], "n must be between 1 and 12"),
         ("exact_enumeration.py", ["--n", "13"], "n must be between 1 and 12"),
         ("goal_bias.py", ["--beta", "-1"], "beta"),
-        ("goal_bias_worlds.py", ["--size", "1"], "size must be at least 2"),
+        ("goal_bias_worlds.py", ["--size", "1"], "size must be 2 to 40, got 1"),
+        ("goal_bias_worlds.py", ["--size", "100000"], "size must be 2 to 40"),
+        ("goal_bias_worlds.py", ["--seeds", "0"], "seeds must be at least 1, got 0"),
         ("goal_bias_worlds.py", ["--horizon", "0"], "horizon must be an integer >= 1"),
-        ("randomized_classes.py", ["--seed", "-1"], "non-negative"),
+        # β is checked before any work, even when no world would reach the posterior
+        ("goal_bias_worlds.py", ["--beta", "-1", "--size", "20", "--horizon", "35"], "beta"),
         ("randomized_classes.py", ["--worlds", "7"], "world indices must be 0 to 3, got 7"),
         ("randomized_classes.py", ["--worlds"], "no world chosen"),
+        ("randomized_classes.py", ["--worlds", "0", "0"], "a world is chosen twice"),
         ("randomized_classes.py", ["--lava", "missing.npy"], "No such file"),
         ("goal_bias.py", ["--lava", "missing.txt"], "No such file"),
+        ("goal_bias.py", ["--horizon", "12"], "horizon applies to a world of your own"),
+        ("goal_bias.py", ["--sweep", "--theta-star-index", "3"], "drop --theta-star-index"),
     ],
 )
 def test_experiment_scripts_reject_bad_input_in_one_line(
@@ -280,18 +294,14 @@ def test_experiment_scripts_reject_bad_input_in_one_line(
 def test_goal_bias_world_scan_finds_the_packaged_world(
     monkeypatch: pytest.MonkeyPatch, capsys
 ) -> None:
-    """The scan's world of seed GOAL_BIAS_SEED is the packaged fifth world, and shows C8."""
-    scan_path = EXPERIMENTS / "goal_bias_worlds.py"
-    module = runpy.run_path(str(scan_path))
+    """Scanning the seeds around GOAL_BIAS_SEED finds the packaged world showing C8."""
+    module = runpy.run_path(str(EXPERIMENTS / "goal_bias_worlds.py"))
     seed = cs.gridworld.GOAL_BIAS_SEED
-    world = module["world_at"](seed, 10, 10)
-    assert np.array_equal(world.lava, cs.goal_bias_gridworld().lava)
-    assert world.horizon == cs.goal_bias_gridworld().horizon
     scan = module["main"](module["Config"](first_seed=seed - 2, seeds=5))
     assert [row[0] for row in scan.c8] == [seed]
     assert scan.most_negative == seed
     assert 0 < len(scan.c8) <= scan.regret_positive <= scan.valid <= scan.scanned == 5
-    assert f"seed {seed}" in capsys.readouterr().out
+    assert f"most negative ΔH: {seed}" in capsys.readouterr().out
 
 
 def _setup(world: cs.Gridworld) -> WorldSetup:
@@ -299,36 +309,64 @@ def _setup(world: cs.Gridworld) -> WorldSetup:
     return setup_world("w", world, prior, cs.default_theta_star())
 
 
-def test_check_goal_bias_world_on_the_fifth_and_a_paper_world() -> None:
-    fifth = check_goal_bias_world(_setup(cs.goal_bias_gridworld()))
-    assert fifth.ok
-    assert fifth.ends_clear
-    # by hand: staying at the start earns −10√½; the best goal path earns 2 − √½(10 + L_min)
-    assert fifth.margin == pytest.approx(-2 + np.sqrt(0.5) * fifth.min_goal_lava, abs=1e-9)
-    # SPEC §3: impossible on a 20 × 20 paper world with horizon 35
-    paper = check_goal_bias_world(_setup(cs.paper_gridworlds()[0]))
-    assert not paper.ok
-    assert paper.margin < 0 or paper.lava_free == 0
+def _corridor(lava: list[float]) -> cs.Gridworld:
+    """A 1 × n corridor from the left end to the right end with horizon n − 1."""
+    return cs.Gridworld(np.array([lava]), horizon=len(lava) - 1)
 
 
-def test_check_goal_bias_world_reports_each_failure() -> None:
-    lava = np.zeros((3, 3))
-    lava[0, 0] = 0.5
-    hot_start = check_goal_bias_world(_setup(cs.Gridworld(lava, horizon=2)))
+ROOT_HALF = np.sqrt(0.5)
+
+
+def test_check_goal_bias_world_measures_hand_built_corridors() -> None:
+    # 1 × 5, lava 1 on the three middle cells, horizon 4. The only goal-ending trajectory is
+    # E E E E (lava 3, 4 moves): 2 − 7√½ under θ*. Staying put (lava-free, 4 moves, optimal for
+    # w_lava = −1, w_alive = 0) earns −4√½, which beats it by 3√½ − 2 ≈ 0.12.
+    passing = check_goal_bias_world(_setup(_corridor([0, 1, 1, 1, 0])))
+    assert passing.ends_clear
+    assert (passing.goal_ending, passing.lava_free) == (1, 1)
+    assert passing.min_goal_lava == 3.0
+    assert passing.margin == pytest.approx(3 * ROOT_HALF - 2, abs=1e-12)
+    assert passing.ok
+    # The same with lava 0.8: the lava-free stay exists but loses, by 2.4√½ − 2 ≈ −0.30 (the
+    # SPEC §3 failure on the paper's 20 × 20 worlds).
+    losing = check_goal_bias_world(_setup(_corridor([0, 0.8, 0.8, 0.8, 0])))
+    assert (losing.goal_ending, losing.lava_free) == (1, 1)
+    assert losing.min_goal_lava == pytest.approx(2.4, abs=1e-12)
+    assert losing.margin == pytest.approx(2.4 * ROOT_HALF - 2, abs=1e-12)
+    assert not losing.ok
+    hot_start = check_goal_bias_world(_setup(_corridor([0.5, 1, 1, 1, 0])))
     assert not hot_start.ends_clear
-    assert not hot_start.ok
-    # goal out of reach within the horizon: no goal-ending trajectory at all
+    # The goal out of reach within the horizon: no goal-ending trajectory at all.
     far = check_goal_bias_world(_setup(cs.Gridworld(np.zeros((4, 4)), horizon=2)))
     assert far.goal_ending == 0
     assert far.min_goal_lava == np.inf
+    assert far.margin == np.inf
     assert not far.ok
-    # lava-free everywhere: the goal path has no lava (L < 1)
-    clear = check_goal_bias_world(_setup(cs.Gridworld(np.zeros((3, 3)), horizon=2)))
-    assert clear.goal_ending > 0
-    assert clear.min_goal_lava == 0.0
-    assert not clear.ok
     with pytest.raises(cs.InvalidArgumentError, match="no master-set trajectory ends at the goal"):
         goal_bias_tuple(_setup(cs.Gridworld(np.zeros((4, 4)), horizon=2)))
+
+
+def test_goal_bias_check_ok_needs_every_requirement() -> None:
+    base = GoalBiasWorldCheck(
+        ends_clear=True, goal_ending=1, min_goal_lava=1.0, lava_free=1, margin=0.5
+    )
+    assert base.ok  # a lava count of exactly 1 is enough
+    for broken in (
+        {"ends_clear": False},
+        {"goal_ending": 0},
+        {"min_goal_lava": 0.999},
+        {"lava_free": 0},
+        {"margin": 1e-9},  # within the tie tolerance: not beaten
+        {"margin": -1.0},
+    ):
+        assert not dataclasses.replace(base, **broken).ok, broken
+
+
+def test_check_goal_bias_world_on_the_fifth_and_a_paper_world() -> None:
+    fifth = check_goal_bias_world(_setup(cs.goal_bias_gridworld()))
+    assert fifth.ok
+    # SPEC §3: impossible on a 20 × 20 paper world with horizon 35
+    assert not check_goal_bias_world(_setup(cs.paper_gridworlds()[0])).ok
 
 
 def test_experiment_scripts_take_worlds_of_your_own(
@@ -338,7 +376,7 @@ def test_experiment_scripts_take_worlds_of_your_own(
     fifth = tmp_path / "fifth.npy"
     cs.save_lava(fifth, cs.goal_bias_gridworld().lava)
     module = runpy.run_path(str(EXPERIMENTS / "goal_bias.py"))
-    own = module["main"](module["Config"](lava_file=str(fifth), horizon=10))
+    own = module["main"](module["Config"](lava=str(fifth), horizon=10))
     packaged = module["main"](module["Config"]())
     assert own == packaged
     assert capsys.readouterr().out.count("SPEC §3 requirements met") == 2
@@ -347,6 +385,73 @@ def test_experiment_scripts_take_worlds_of_your_own(
     cs.save_lava(paper, cs.paper_gridworlds()[2].lava)
     module = runpy.run_path(str(EXPERIMENTS / "randomized_classes.py"))
     config = module["Config"]
-    by_file = module["main"](config(k=24, per_class=2, worlds=(), lava_files=(str(paper),)))
+    by_file = module["main"](config(k=24, per_class=2, worlds=(), lava=(str(paper),)))
     by_index = module["main"](config(k=24, per_class=2, worlds=(2,)))
     assert by_file == by_index
+
+
+def _script(name: str) -> dict:
+    return runpy.run_path(str(EXPERIMENTS / name))
+
+
+def _config(module: dict, argv: list[str]) -> object:
+    from csmisspec_theory.experiment import script_config
+
+    return script_config(module["Config"], module["parser"]().parse_args(argv), module["SMOKE"])
+
+
+def test_script_options_reach_the_configuration() -> None:
+    rc = _script("randomized_classes.py")
+    cfg = _config(
+        rc,
+        [
+            "--seed", "3", "--per-class", "4", "--k", "36", "--beta", "0.5",
+            "--theta-star-index", "2", "--worlds", "1", "3", "--lava", "a.npy", "b.txt",
+            "--a2-mode", "independent", "--a3-mode", "symmetric",
+        ],
+    )  # fmt: skip
+    assert cfg == rc["Config"](
+        seed=3, per_class=4, k=36, beta=0.5, theta_star_index=2, worlds=(1, 3),
+        lava=("a.npy", "b.txt"), a2_mode="independent", a3_mode="symmetric",
+    )  # fmt: skip
+    assert _config(rc, []) == rc["Config"]()
+    gb = _script("goal_bias.py")
+    assert _config(gb, ["--lava", "w.npy", "--horizon", "12", "--sweep"]) == gb["Config"](
+        lava="w.npy", horizon=12, sweep=True
+    )
+    assert _config(gb, []) == gb["Config"]()
+    scan = _script("goal_bias_worlds.py")
+    assert _config(
+        scan, ["--first-seed", "5", "--seeds", "7", "--size", "8", "--horizon", "9"]
+    ) == (scan["Config"](first_seed=5, seeds=7, size=8, horizon=9))
+    ex = _script("exact_enumeration.py")
+    assert _config(ex, ["--n", "4"]) == ex["Config"](n=4)
+
+
+@pytest.mark.parametrize(
+    "script",
+    ["randomized_classes.py", "goal_bias.py", "goal_bias_worlds.py", "exact_enumeration.py"],
+)
+def test_smoke_preset_fills_only_what_is_not_given(script: str) -> None:
+    module = _script(script)
+    smoke = module["SMOKE"]
+    assert _config(module, ["--smoke"]) == module["Config"](**smoke)
+    # an explicit option wins over the preset
+    name = next(iter(smoke))
+    flag = "--" + name.replace("_", "-")
+    explicit = smoke[name] + 1
+    cfg = _config(module, ["--smoke", flag, str(explicit)])
+    assert getattr(cfg, name) == explicit
+    assert cfg == module["Config"](**{**smoke, name: explicit})
+
+
+def test_randomized_script_symmetric_a3_has_zero_mean_regret(
+    monkeypatch: pytest.MonkeyPatch, capsys
+) -> None:
+    """--a3-mode symmetric reaches the sampler: a swap-closed A3 draw has mean regret 0 (C9)."""
+    argv = ["randomized_classes.py", "--smoke", "--a3-mode", "symmetric", "--worlds", "0"]
+    monkeypatch.setattr(sys, "argv", argv)
+    runpy.run_path(str(EXPERIMENTS / "randomized_classes.py"), run_name="__main__")
+    rows = {line.split()[0]: line.split() for line in capsys.readouterr().out.splitlines()[1:]}
+    assert float(rows["A3"][4]) == 0.0
+    assert float(rows["A1"][4]) == -float(rows["A2"][4])  # mirror mode: A2 = swaps of A1
