@@ -753,6 +753,14 @@ def _claims(
         "parts": {"class B2": code == "B2", "ΔH < 0": dh < 0, "regret > 0": rg > 0},
         "n": 1,
         "holds": code == "B2" and dh < 0 and rg > 0,
+        # Diagnostic, not the claim: the same reading of the paper's sign as for C4.
+        "with_opposite_sign_convention": {
+            "class B2, ΔH < 0, regret > 0": code == "B2" and -dh < 0 and rg > 0
+        },
+        "note": "the package's fifth world (the default) was selected for this outcome among "
+        "generator worlds that meet SPEC §3's requirements, and the outcome is rare among them "
+        "(`experiments/goal_bias_worlds.py` counts them; see the documentation's Reproduction "
+        "page)",
     }
 
     a3_sampled: list[float] = []
@@ -846,6 +854,8 @@ def _claims_markdown(claims: dict[str, dict[str, Any]]) -> str:
             lines.append(
                 "*Parts:* " + "; ".join(f"{k}: {_fmt(v)}" for k, v in c["parts"].items()) + "\n"
             )
+        if "note" in c:
+            lines.append(f"*Note:* {c['note']}.\n")
         if "with_opposite_sign_convention" in c:
             flipped = c["with_opposite_sign_convention"]
             lines.append(
