@@ -10,15 +10,26 @@ from __future__ import annotations
 import time
 
 import numpy as np
+import numpy.typing as npt
 
-from csmisspec_theory.gridworld import evaluate_pairs, master_choice_set, paper_gridworlds
+from csmisspec_theory.gridworld import (
+    Trajectory,
+    evaluate_pairs,
+    master_choice_set,
+    paper_gridworlds,
+)
 from csmisspec_theory.inference import circle_prior, default_theta_star
 
 
-def random_pairs(master, theta_star, count, rng):
+def random_pairs(
+    master: list[Trajectory],
+    theta_star: npt.NDArray[np.float64],
+    count: int,
+    rng: np.random.Generator,
+) -> list[tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_]]]:
     values = np.array([t.return_under(theta_star) for t in master])
     n = len(master)
-    pairs = []
+    pairs: list[tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_]]] = []
     while len(pairs) < count:
         human = rng.random(n) < 0.5
         if not human.any():

@@ -8,13 +8,17 @@ the same world and rewards, checked to give the same optimal values), and the ma
 from __future__ import annotations
 
 import contextlib
+import functools
 import io
 import time
 import warnings
+from collections.abc import Callable
 
 import numpy as np
+import numpy.typing as npt
 
 from csmisspec_theory.gridworld import (
+    Gridworld,
     master_choice_set,
     optimal_trajectories,
     optimal_values,
@@ -23,7 +27,7 @@ from csmisspec_theory.gridworld import (
 from csmisspec_theory.inference import circle_prior, linear_rewards
 
 
-def best_of(fn, repeat: int = 3) -> float:
+def best_of(fn: Callable[[], object], repeat: int = 3) -> float:
     times = []
     for _ in range(repeat):
         start = time.perf_counter()
@@ -32,7 +36,7 @@ def best_of(fn, repeat: int = 3) -> float:
     return min(times)
 
 
-def mdptoolbox_model(world):
+def mdptoolbox_model(world: Gridworld) -> npt.NDArray[np.float64]:
     """Transitions (A, S+1, S+1) with an absorbing end state after the goal."""
     succ = world.successor_table()
     n_states, goal = world.n_states, world.state_index(world.goal)
@@ -55,7 +59,7 @@ def main() -> None:
     for m in (72, 720, 7200):
         thetas = circle_prior(m).thetas
         optimal_trajectories(world, thetas[:8])  # warm the cached tables
-        seconds = best_of(lambda t=thetas: optimal_trajectories(world, t))
+        seconds = best_of(functools.partial(optimal_trajectories, world, thetas))
         print(
             f"batched DP + rollout, M = {m:5d}: {seconds * 1e3:8.1f} ms, "
             f"{seconds / m * 1e6:7.1f} us per theta"
@@ -67,7 +71,7 @@ def main() -> None:
     rewards = linear_rewards(thetas, world.features.reshape(-1, 3))
     succ = world.successor_table()
     goal = world.state_index(world.goal)
-    values = []
+    values: list[npt.NDArray[np.float64]] = []
 
     def solve_all() -> None:
         values.clear()
