@@ -120,38 +120,66 @@ def test_every_snippet_exists() -> None:
 def test_goal_bias_figures_quoted_in_the_prose_are_current(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    """The C8 figures the README and the pages quote are what the code computes now."""
+    """The C8 figures the README, the pages and the docstring quote are what the code computes."""
     import runpy
 
-    from csmisspec_theory.experiment import evaluate_setup, goal_bias_tuple, setup_world
+    from csmisspec_theory.experiment import (
+        check_goal_bias_world,
+        evaluate_setup,
+        goal_bias_tuple,
+        setup_world,
+    )
 
     prior = cs.circle_prior()
     setup = setup_world("g", cs.goal_bias_gridworld(), prior, cs.default_theta_star())
     robot, human = goal_bias_tuple(setup)
     res = evaluate_setup(setup, robot, human, prior, 1.0)
     at_two = evaluate_setup(setup, robot, human, prior, 2.0)
-    scan_module = runpy.run_path(str(ROOT / "experiments" / "goal_bias_worlds.py"))
+    experiments = ROOT / "experiments"
+    scan_module = runpy.run_path(str(experiments / "goal_bias_worlds.py"))
     scan = scan_module["main"](scan_module["Config"]())
+    goal_module = runpy.run_path(str(experiments / "goal_bias.py"))
+    sweep = goal_module["sweep"](goal_module["Config"]())
     capsys.readouterr()
     assert scan.most_negative == cs.gridworld.GOAL_BIAS_SEED
+    assert len(scan.opposite_sign) == 1  # "only one world of the 979"
+
+    def minus(text: str) -> str:
+        return text.replace("-", "−")
+
+    k_gaps = [k for k in range(sweep.ks[0], sweep.ks[-1] + 1) if k not in sweep.ks]
     figures = {
-        "ΔH": f"{res.entropy_change[0]:.3f}".replace("-", "−"),
+        "ΔH": minus(f"{res.entropy_change[0]:.3f}"),
         "regret": f"{res.regret[0]:.3f}",
-        "mean lava R": f"{res.mean_r[0, 0]:.2f}".replace("-", "−"),
-        "mean lava H": f"{res.mean_h[0, 0]:.2f}".replace("-", "−"),
-        "ΔH at β = 2": f"+{at_two.entropy_change[0]:.3f}",
-        "valid": f"{scan.valid} worlds",
-        "both": f"both hold in {len(scan.c8)}",
+        "mean lava R": minus(f"{res.mean_r[0, 0]:.2f}"),
+        "mean lava H": minus(f"{res.mean_h[0, 0]:.2f}"),
+        "ΔH at β = 2": f"+{at_two.entropy_change[0]:.3f} at",
+        "valid": f"{scan.valid} worlds meet",
+        "both": f"both hold in {len(scan.c8)};",
         "regret > 0": f"positive in {scan.regret_positive}",
-        "ΔH < 0": f"negative in {scan.entropy_negative}",
+        "ΔH < 0": f"negative in {scan.entropy_negative},",
+        "ΔH > 0": f"{scan.valid - scan.entropy_negative} of the {scan.valid} worlds give",
+        "opposite seed": f"(seed {scan.opposite_sign[0][0]})",
+        "β range": f"from {sweep.betas[0]} to {sweep.betas[-1]} (steps of 0.01",
+        "K range": f"from {sweep.ks[0]} to {sweep.ks[-1]} except "
+        + ", ".join(map(str, k_gaps[:-1]))
+        + f" and {k_gaps[-1]}.",
     }
-    page = (DOCS / "reproduction" / "index.md").read_text(encoding="utf-8")
-    flat = " ".join(page.split())
+    page = " ".join((DOCS / "reproduction" / "index.md").read_text(encoding="utf-8").split())
     for name, text in figures.items():
-        assert " ".join(text.split()) in flat, (name, text)
+        assert " ".join(text.split()) in page, (name, text)
+    assert len(sweep.betas) == round((sweep.betas[-1] - sweep.betas[0]) / 0.01) + 1  # no gaps
     readme = " ".join((ROOT / "README.md").read_text(encoding="utf-8").split())
     assert f"of {scan.valid} random 10 × 10 worlds" in readme
     assert f"requirements, {len(scan.c8)} show it" in readme
     assert f"{figures['ΔH']} and {figures['regret']} against" in readme
-    conventions = " ".join((DOCS / "explanation" / "conventions.md").read_text().split())
-    assert f"{len(scan.c8)} of the {scan.valid} show it" in conventions
+    conventions = (DOCS / "explanation" / "conventions.md").read_text(encoding="utf-8")
+    assert f"{len(scan.c8)} of the {scan.valid} show it" in " ".join(conventions.split())
+    docstring = " ".join((cs.goal_bias_gridworld.__doc__ or "").split())
+    check = check_goal_bias_world(setup)
+    assert f"{scan.valid} of the seeds" in docstring
+    assert f"{len(scan.c8)} of those show C8" in docstring
+    assert f"{scan.valid - scan.entropy_negative} of the {scan.valid} worlds" in docstring
+    assert f"the least lava count is {check.min_goal_lava:.2f}" in docstring
+    best_goal = float(setup.values[human[0]].max())
+    assert minus(f"2 − √½ (10 + {check.min_goal_lava:.2f}) ≈ {best_goal:.2f}") in docstring
