@@ -4,7 +4,9 @@ Run: .venv/bin/python benchmarks/bench_reproduce.py
 Three runs, each a new interpreter (start-up and imports counted): the paper configuration
 alone (6 tuples per class and world, no large run, no exact mode), the default run (adds the
 1,000-tuples-per-class large run and exact mode n = 8), and the default run with exact mode
-n = 10 (about a million ordered pairs per world). The issue's targets: ≤ 10 s and ≤ 60 s.
+n = 10 (about a million ordered pairs per world). The targets set for the reproduction: the
+paper configuration end to end, figures included, in ≤ 10 s; the run with 1,000 tuples per class
+(the default run) in ≤ 60 s.
 Prints the wall time and the per-stage timings that the run records in ``metadata.json``.
 """
 
