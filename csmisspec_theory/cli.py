@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 import click
 
 from csmisspec_theory import __version__
-from csmisspec_theory.errors import CsMisspecError
+from csmisspec_theory.errors import CsMisspecError, _os_error_line
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -33,9 +33,7 @@ def _user_errors(func: F) -> F:
             sys.stderr.close()
             raise SystemExit(0) from None
         except OSError as exc:
-            raise click.ClickException(
-                f"{exc.strerror or exc}: {exc.filename or ''}".strip()
-            ) from None
+            raise click.ClickException(_os_error_line(exc)) from None
 
     return wrapper  # type: ignore[return-value]
 

@@ -69,3 +69,9 @@ class ImpossibleRequestError(CsMisspecError, ValueError):
     Raised, for example, when more distinct tuples of a class are asked for than a master set
     can supply; the message says why.
     """
+
+
+def _os_error_line(exc: OSError) -> str:
+    """One line for an ``OSError`` met at a command line: the reason, then the file if known."""
+    reason = exc.strerror or str(exc)
+    return f"{reason}: {exc.filename}" if exc.filename else reason

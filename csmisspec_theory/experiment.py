@@ -29,7 +29,7 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.choices import PAPER_CLASSES, MisspecificationClass, classify_masks
-from csmisspec_theory.errors import CsMisspecError, InvalidArgumentError
+from csmisspec_theory.errors import CsMisspecError, InvalidArgumentError, _os_error_line
 from csmisspec_theory.gridworld import Gridworld, Trajectory, master_choice_set
 from csmisspec_theory.gridworld import optimal_trajectories as _plans
 from csmisspec_theory.gridworld.evaluation import EVALUATION_TOL, EvaluationBatch, evaluate_masks
@@ -153,7 +153,7 @@ def run_script(
         sys.stderr.close()
         raise SystemExit(0) from None
     except OSError as exc:
-        parser.exit(2, f"error: {exc.strerror or exc}: {exc.filename or ''}".strip() + "\n")
+        parser.exit(2, f"error: {_os_error_line(exc)}\n")
 
 
 @dataclass(frozen=True, eq=False)
