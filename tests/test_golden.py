@@ -1,0 +1,80 @@
+"""Golden checksums: the reproduction's text outputs, byte for byte (issue 10's acceptance).
+
+The SHA-256 of every CSV, Markdown and ``claims.json`` file written by ``csmisspec reproduce``
+in the default configuration (figures off: they are compared by eye) and in the ``--smoke``
+preset, recorded from ``main`` before the pipeline refactor. A change to any of them must come
+in a commit that says which numbers changed and why, and updates this table.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+from pathlib import Path
+
+import pytest
+
+from csmisspec_theory import ReproductionConfig, reproduce
+
+DEFAULT = {
+    "classes.csv": "cc15d6086ea58a85cd4492ca65dbd627a489b03b0c15e320bbb6727d9d5acdbc",
+    "exact.csv": "5be3a30e9070f23b9cdaadae9b47501fb730734f647b01a7eb38a6f05e3bc09b",
+    "goal_bias.csv": "91cf288489738658c55167a2d0fb902171f5c67d9c94fafad4bbd31fcf602d27",
+    "samples.csv": "59fe72219a4dbdb8b1b07d3227eebf5ddb88b5170ce55e12da3497694106f8d8",
+    "samples_large.csv": "52b4beadf157e168d39c8995a955d71c02f65e2abcdc80b587e8737cc4810ac5",
+    "table2_entropy.csv": "a032427ea0ffeaf0b77a97211ba08c5ae40311c2a7ac0b5153e801bbc65284e8",
+    "table3_regret.csv": "a5c0971ec94c0da65a09c146e133c12593612c1bad78d89d05c161936f4c596d",
+    "table4_regret.csv": "0163a8ae5416ccc3c63ebeb9582e8f7511904c5ad084ab80aa04468d8d3697d5",
+    "claims.md": "401419a8069a59522c5234a6bbf76fc4b8936abd0208f654a0d4bdfc5dae5a62",
+    "classes.md": "acada8620c8e7ede238aed49b9a974012dd3a5cafc31b2470263b3249b472958",
+    "exact.md": "0800e504d5d606b37836532e0f5b9a200215ce8b4d68cb23201ab3dde5161b97",
+    "goal_bias.md": "ff1fba7e0a4d94ba026189a643968bee55f0a3bbf45b1ce50363440a2795b432",
+    "summary.md": "202ca84a3aeb5533fac34a781d7e42b98f47851bfb8dd44e8b4c584de8eb8b75",
+    "table2_entropy.md": "466af5bc644ef8ef023c5b6fdd0507c1963a0b7a24018727977e65776d2146d3",
+    "table3_regret.md": "972e592efeb6d4e1abb3827249d23f532895966bb56bde666b994a728d807cb4",
+    "table4_regret.md": "04965cfaa7c10f966e7e650484fdf2f21897bb1a06a5e790fc35f32dbe4217d4",
+    "claims.json": "a01d574b7a88d39a2717e7fefcb6a89dd3ba55efd42adc1b52bf19799eaba451",
+}
+
+SMOKE = {
+    "claims.json": "17a957d31dea05682aee647c0cb32dbf4fbcb23f97c6f30e43e34f1d61d0ec11",
+    "claims.md": "8ec61fb3b4097b6572cecac270c0e06e998ba4de12024005606e9d2ad3f627ce",
+    "classes.csv": "cf8c495fea853cb7480f5932cb57727b649189dd1a7a220a306a4e1ec79b3ef9",
+    "classes.md": "b3ab12c12f72103cc9218102e351b4c47af026b2f734f6be093bc14b953233bb",
+    "exact.csv": "2178042dec91ad7b89e0e106ac10705c0a225d59b438eae96e8a59fa0a79bf13",
+    "exact.md": "ef3e0a7b2b6f029a920aabaa54c10643381b5b7b7c23becf2cb505f2fe29b7ae",
+    "goal_bias.csv": "e43abff0d9a52bd69b6aebd0af61f3eeb1bbf1a0fc2bd9ef694f53eb2123c784",
+    "goal_bias.md": "ff1fba7e0a4d94ba026189a643968bee55f0a3bbf45b1ce50363440a2795b432",
+    "samples.csv": "bf83640717493f4fef81db92f98b83ed50699f86edefec69cf0ff22ac6a8b66d",
+    "samples_large.csv": "2d0c4c285b945d8ba13dc88cbc8cd10a155cf68f53c5812b26e1f62c2dc68d79",
+    "summary.md": "8a11e8def3a93bef9013d1b21ce161fccf980b6b0a107dc7340d9920ccf9585a",
+    "table2_entropy.csv": "a574345aec2cabd672ee83c55aa6c94c6e3abedb9896bce5ea09a6c2061d9232",
+    "table2_entropy.md": "ed43289d496aee816ec4c3389ab945ff6334f4009b6c4b016e8349a88f354856",
+    "table3_regret.csv": "9ebe544d6db62d313ae0e37b0ec8069992c45a9f7c82730fe0b113fbc0c1f775",
+    "table3_regret.md": "2b590c977b7dc7464d91d64c05d9740d65e9d92cf5a635fe2bb1ee83c51a043b",
+    "table4_regret.csv": "b80246e52009073c939874c1d77b23ac52c445b0209c5e535fcc2f347b4aa3a9",
+    "table4_regret.md": "a28a3cc35cb30c5f8c0878d222afb1954e38e62517acd5c1c0f2dfac9d4b55b2",
+}
+
+
+def _digests(folder: Path) -> dict[str, str]:
+    return {
+        p.name: hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.iterdir())
+        if p.suffix in (".csv", ".md") or p.name == "claims.json"
+    }
+
+
+@pytest.mark.parametrize(
+    ("config", "expected"),
+    [
+        pytest.param(ReproductionConfig(), DEFAULT, id="default"),
+        pytest.param(ReproductionConfig.smoke(), SMOKE, id="smoke"),
+    ],
+)
+def test_reproduction_text_outputs_are_byte_identical(
+    tmp_path: Path, config: ReproductionConfig, expected: dict[str, str]
+) -> None:
+    out = tmp_path / "results"
+    reproduce(dataclasses.replace(config, figures=False), out)
+    assert _digests(out) == expected
