@@ -134,7 +134,11 @@ nav:
       - Inference: reference/inference.md
       - Measures: reference/measures.md
       - Symmetric distributions: reference/symmetry.md
+      - Evaluation pipeline: reference/pipeline.md
+      - Human and robot models: reference/models.md
+      - Feedback types: reference/feedback.md
       - Errors: reference/errors.md
+      - Validation: reference/validation.md
       - Gridworld: reference/gridworld.md
       - Sampling tuples: reference/sampling.md
       - Experiments and figures: reference/experiment.md

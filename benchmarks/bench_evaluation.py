@@ -12,13 +12,14 @@ import time
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.gridworld import (
+from csmisspec_theory.feedback import evaluate_pairs
+from csmisspec_theory.worlds.gridworld import (
     Trajectory,
-    evaluate_pairs,
+    circle_prior,
+    default_theta_star,
     master_choice_set,
     paper_gridworlds,
 )
-from csmisspec_theory.inference import circle_prior, default_theta_star
 
 
 def random_pairs(

@@ -17,14 +17,15 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.gridworld import (
+from csmisspec_theory.core.inference import linear_rewards
+from csmisspec_theory.worlds.gridworld import (
     Gridworld,
+    circle_prior,
     master_choice_set,
     optimal_trajectories,
     optimal_values,
     paper_gridworlds,
 )
-from csmisspec_theory.inference import circle_prior, linear_rewards
 
 
 def best_of(fn: Callable[[], object], repeat: int = 3) -> float:

@@ -1,15 +1,28 @@
 """csmisspec-theory: choice-set misspecification in reward inference, made executable.
 
-The public API is flat: everything below is importable as ``csmisspec_theory.NAME``.
-Plotting, the command line and the hypothesis strategies (``csmisspec_theory.strategies``) are
-separate modules, imported only when used.
+The public API is flat: everything below is importable as ``csmisspec_theory.NAME``. The
+layers, from the bottom: ``errors`` and ``validation``; ``core`` (choices, inference, measures,
+symmetry, sampling, the evaluation pipeline); ``models`` (humans and robots); ``worlds``
+(the gridworld); ``feedback`` (feedback types); ``reproduction``; and on top ``plotting``,
+``strategies`` and ``cli``. No module imports a layer above its own.
+
+The reproduction (``reproduce``, ``ReproductionConfig``, ``ReproductionResult``) is loaded on
+first use, and plotting, the command line and the hypothesis strategies
+(``csmisspec_theory.strategies``) are separate modules, so ``import csmisspec_theory`` pays for
+numpy alone.
 """
 
 from __future__ import annotations
 
-__version__ = "0.1.0"
+from importlib import metadata as _metadata
+from typing import TYPE_CHECKING, Any
 
-from csmisspec_theory.choices import (
+try:
+    __version__ = _metadata.version("csmisspec-theory")
+except _metadata.PackageNotFoundError:  # pragma: no cover - running from an uninstalled tree
+    __version__ = "0+unknown"
+
+from csmisspec_theory.core.choices import (
     PAPER_CLASSES,
     Classification,
     Location,
@@ -21,7 +34,45 @@ from csmisspec_theory.choices import (
     classify_masks,
     optimal_choice,
     relation,
+    tie_classes,
 )
+from csmisspec_theory.core.inference import (
+    ARGMAX_TOL,
+    Belief,
+    BeliefBatch,
+    Observation,
+    Prior,
+    linear_rewards,
+    posterior,
+    posterior_batch,
+    posterior_sequence,
+    posterior_values,
+    posterior_values_batch,
+)
+from csmisspec_theory.core.measures import (
+    ChoicePlanner,
+    Planner,
+    choice_planner,
+    entropy_change,
+    plan_returns,
+    regret,
+    true_return,
+)
+from csmisspec_theory.core.pipeline import (
+    ChoiceProblem,
+    EvaluationBatch,
+    HumanModel,
+    PairEvaluation,
+    RobotModel,
+    evaluate,
+)
+from csmisspec_theory.core.sampling import (
+    enumerate_pairs,
+    sample_class_tuples,
+    sample_tuples,
+    swap,
+)
+from csmisspec_theory.core.symmetry import SymmetricDistribution, symmetrized
 from csmisspec_theory.errors import (
     CsMisspecError,
     ImpossibleObservationError,
@@ -31,17 +82,27 @@ from csmisspec_theory.errors import (
     MissingRewardError,
     UndefinedMeasureError,
 )
-from csmisspec_theory.gridworld import (
-    ACTION_NAMES,
-    ACTIONS,
-    FEATURE_NAMES,
-    EvaluationBatch,
-    Gridworld,
-    PairEvaluation,
-    Trajectory,
+from csmisspec_theory.feedback import (
+    FEEDBACK_TYPES,
+    FeedbackType,
+    demonstration_problem,
     evaluate_masks,
     evaluate_pair,
     evaluate_pairs,
+)
+from csmisspec_theory.models import BoltzmannRobot, OptimalHuman
+from csmisspec_theory.validation import TIE_TOL
+from csmisspec_theory.worlds.gridworld import (
+    ACTION_NAMES,
+    ACTIONS,
+    DEFAULT_K,
+    FEATURE_NAMES,
+    Gridworld,
+    GridworldPlanner,
+    Trajectory,
+    circle_prior,
+    default_theta_star,
+    default_theta_star_index,
     generate_lava,
     goal_bias_gridworld,
     load_lava,
@@ -54,45 +115,49 @@ from csmisspec_theory.gridworld import (
     save_lava,
     seeded_gridworld,
 )
-from csmisspec_theory.inference import (
-    ARGMAX_TOL,
-    Belief,
-    BeliefBatch,
-    Prior,
-    circle_prior,
-    default_theta_star,
-    default_theta_star_index,
-    linear_rewards,
-    posterior,
-    posterior_batch,
-)
-from csmisspec_theory.measures import (
-    choice_planner,
-    entropy_change,
-    regret,
-    true_return,
-)
-from csmisspec_theory.reproduce import ReproductionConfig, ReproductionResult, reproduce
-from csmisspec_theory.sampling import (
-    enumerate_pairs,
-    sample_class_tuples,
-    sample_tuples,
-    swap,
-)
-from csmisspec_theory.symmetry import SymmetricDistribution, symmetrized
+
+if TYPE_CHECKING:
+    from csmisspec_theory.reproduction import ReproductionConfig, ReproductionResult, reproduce
+
+_LAZY = {
+    "ReproductionConfig": "csmisspec_theory.reproduction",
+    "ReproductionResult": "csmisspec_theory.reproduction",
+    "reproduce": "csmisspec_theory.reproduction",
+}
+
+
+def __getattr__(name: str) -> Any:
+    """Load the reproduction's names on first use (they pull in the whole experiment engine)."""
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'csmisspec_theory' has no attribute {name!r}")
+
 
 __all__ = [
     "ACTIONS",
     "ACTION_NAMES",
     "ARGMAX_TOL",
+    "DEFAULT_K",
     "FEATURE_NAMES",
+    "FEEDBACK_TYPES",
     "PAPER_CLASSES",
+    "TIE_TOL",
     "Belief",
     "BeliefBatch",
+    "BoltzmannRobot",
+    "ChoicePlanner",
+    "ChoiceProblem",
     "Classification",
     "CsMisspecError",
     "EvaluationBatch",
+    "FeedbackType",
     "Gridworld",
+    "GridworldPlanner",
+    "HumanModel",
     "ImpossibleObservationError",
     "ImpossibleRequestError",
     "InvalidArgumentError",
@@ -101,11 +166,15 @@ __all__ = [
     "MaskClassification",
     "MissingRewardError",
     "MisspecificationClass",
+    "Observation",
+    "OptimalHuman",
     "PairEvaluation",
+    "Planner",
     "Prior",
     "Relation",
     "ReproductionConfig",
     "ReproductionResult",
+    "RobotModel",
     "SymmetricDistribution",
     "Trajectory",
     "UndefinedMeasureError",
@@ -117,8 +186,10 @@ __all__ = [
     "classify_masks",
     "default_theta_star",
     "default_theta_star_index",
+    "demonstration_problem",
     "entropy_change",
     "enumerate_pairs",
+    "evaluate",
     "evaluate_masks",
     "evaluate_pair",
     "evaluate_pairs",
@@ -132,8 +203,12 @@ __all__ = [
     "optimal_trajectory",
     "optimal_values",
     "paper_gridworlds",
+    "plan_returns",
     "posterior",
     "posterior_batch",
+    "posterior_sequence",
+    "posterior_values",
+    "posterior_values_batch",
     "regret",
     "relation",
     "reproduce",
@@ -144,5 +219,6 @@ __all__ = [
     "seeded_gridworld",
     "swap",
     "symmetrized",
+    "tie_classes",
     "true_return",
 ]

@@ -15,7 +15,7 @@ from typing import Any, TypeVar
 import click
 
 from csmisspec_theory import __version__
-from csmisspec_theory.errors import CsMisspecError, _os_error_line
+from csmisspec_theory.errors import CsMisspecError, describe_os_error
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -33,7 +33,7 @@ def _user_errors(func: F) -> F:
             sys.stderr.close()
             raise SystemExit(0) from None
         except OSError as exc:
-            raise click.ClickException(_os_error_line(exc)) from None
+            raise click.ClickException(describe_os_error(exc)) from None
 
     return wrapper  # type: ignore[return-value]
 
@@ -162,8 +162,8 @@ def reproduce(ctx: click.Context, /, out: str, smoke: bool, **options: Any) -> N
 
     from rich.console import Console
 
-    from csmisspec_theory.reproduce import ReproductionConfig
-    from csmisspec_theory.reproduce import reproduce as run
+    from csmisspec_theory.reproduction import ReproductionConfig
+    from csmisspec_theory.reproduction import reproduce as run
 
     if not out.strip():
         raise click.BadParameter("the output folder must not be empty", param_hint="--out")

@@ -16,6 +16,7 @@ __all__ = [
     "InvalidTypeError",
     "MissingRewardError",
     "UndefinedMeasureError",
+    "describe_os_error",
 ]
 
 
@@ -71,7 +72,7 @@ class ImpossibleRequestError(CsMisspecError, ValueError):
     """
 
 
-def _os_error_line(exc: OSError) -> str:
+def describe_os_error(exc: OSError) -> str:
     """One line for an ``OSError`` met at a command line: the reason, then the file if known."""
     reason = exc.strerror or str(exc)
     return f"{reason}: {exc.filename}" if exc.filename else reason

@@ -1,6 +1,6 @@
 """Figures of the reproduction (matplotlib, Agg): worlds, box plots, choice sets and beliefs.
 
-Nothing in the package imports this module except :func:`csmisspec_theory.reproduce.reproduce`
+Nothing in the package imports this module except :func:`csmisspec_theory.reproduction.reproduce`
 when figures are requested, so ``import csmisspec_theory`` does not pay for matplotlib.
 """
 
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import matplotlib
 
@@ -18,8 +18,14 @@ import matplotlib.pyplot as plt
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.choices import PAPER_CLASSES
-from csmisspec_theory.inference import Prior
+from csmisspec_theory.core.choices import PAPER_CLASSES
+from csmisspec_theory.core.inference import Prior
+
+if TYPE_CHECKING:
+    from csmisspec_theory.reproduction.run import FigureData
+
+if TYPE_CHECKING:
+    from csmisspec_theory.reproduction.run import FigureData
 
 __all__ = [
     "FIGURES",
@@ -140,39 +146,19 @@ def plot_boxes(
 
 
 def _pooled(run: Any, attr: str) -> dict[str, npt.NDArray[np.float64]]:
-    return {
-        c: np.concatenate([getattr(r, attr)[r.codes == c] for r in run.results]) for c in _CLASSES
-    }
+    return {c: run.pooled(attr, c) for c in _CLASSES}
 
 
-def _example_b3(run: Any) -> tuple[int, int]:
-    """The world and index of the B3 tuple with the largest regret (first on ties)."""
-    best = (-np.inf, 0, 0)
-    for w, res in enumerate(run.results):
-        for i in np.flatnonzero(res.codes == "B3"):
-            if res.regret[i] > best[0]:
-                best = (float(res.regret[i]), w, int(i))
-    return best[1], best[2]
-
-
-def write_figures(
-    out: Path,
-    paper: Any,
-    large: Any | None,
-    goal_setup: Any,
-    goal: Any,
-    prior: Prior,
-    theta_star: npt.NDArray[np.float64],
-    beta: float,
-) -> list[str]:
+def write_figures(out: Path, data: FigureData) -> list[str]:
     """Write every figure of the reproduction into ``out`` (names in :data:`FIGURES`).
 
-    The B2/B3 example (paper's Figs. 3, 6–8) takes the B3 tuple ``⟨C_R3, C_H⟩`` of largest
-    regret and, as its B2 counterpart, ``⟨C_R3 ∪ C_H, C_H⟩``: the same human set and choice,
-    the optimum still only in the robot's set, so the tuple is B2.
+    Everything drawn is computed by the run
+    (:class:`~csmisspec_theory.reproduction.run.FigureData`): the B2/B3 example (paper's
+    Figs. 3, 6–8) is the B3 tuple ``⟨C_R3, C_H⟩`` of largest regret and its B2 counterpart
+    ``⟨C_R3 ∪ C_H, C_H⟩``.
     """
-    from csmisspec_theory.gridworld.evaluation import evaluate_masks
-
+    paper, large, goal_setup, goal = data.paper, data.large, data.goal_setup, data.goal
+    prior, theta_star = data.prior, data.theta_star
     written = []
     setups = paper.setups
 
@@ -204,20 +190,9 @@ def write_figures(
         fig.tight_layout()
         written.append(_save(fig, out / name))
 
-    w, i3 = _example_b3(paper)
+    w, i3, b2 = data.example_world, data.example_b3, data.example_b2
     setup, res = setups[w], paper.results[w]
     master = setup.master
-    b2 = evaluate_masks(
-        setup.world,
-        master,
-        (res.robot[i3] | res.human[i3])[None, :],
-        res.human[i3][None, :],
-        theta_star,
-        prior,
-        beta,
-    )
-    assert str(b2.codes[0]) == "B2"  # internal invariant: see the docstring
-    assert b2.human_choice[0] == res.human_choice[i3]
 
     def members(mask: npt.NDArray[np.bool_]) -> list[Any]:
         return [master[j] for j in np.flatnonzero(mask)]
@@ -256,7 +231,7 @@ def write_figures(
     plot_belief(axes[3], goal.probs_h[0], prior, theta_star, "P(θ | c_H, C_H) (correct)")
     plot_belief(axes[4], goal.probs_r[0], prior, theta_star, "P(θ | c_H, C_R) (robot's)")
     fig.suptitle(
-        f"Goal bias: {goal.codes[0]}, ΔH = {goal.entropy_change[0]:.3f}, "
+        f"Goal bias: {goal.classification.classes()[0]}, ΔH = {goal.entropy_change[0]:.3f}, "
         f"regret = {goal.regret[0]:.3f} (paper's Figs. 9–10: −0.614, 0.666)",
         fontsize=10,
     )

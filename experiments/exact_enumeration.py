@@ -12,15 +12,15 @@ import argparse
 from dataclasses import dataclass
 
 import csmisspec_theory as cs
-from csmisspec_theory.experiment import (
+from csmisspec_theory.reproduction import (
     ExactSummary,
     exact_enumeration,
     nonnegative_int,
     run_script,
     script_parser,
     setup_world,
-    theta_star_at,
 )
+from csmisspec_theory.worlds.gridworld import theta_star_at
 
 SMOKE = {"k": 24, "n": 5}  # the --smoke preset
 
@@ -52,7 +52,7 @@ def main(config: Config) -> list[ExactSummary]:
     out = []
     for i, world in enumerate(cs.paper_gridworlds()):
         setup = setup_world(f"world {i}", world, prior, theta_star)
-        ex = exact_enumeration(setup, prior, config.beta, min(config.n, len(setup.master)))
+        ex = exact_enumeration(setup, config.beta, min(config.n, len(setup.master)))
         out.append(ex)
         print(
             f"{ex.world}: n = {ex.n}, {ex.pairs} pairs in {ex.seconds:.2f} s; "

@@ -22,7 +22,8 @@ import numpy as np
 import numpy.typing as npt
 
 import csmisspec_theory as cs
-from csmisspec_theory.experiment import (
+from csmisspec_theory.core.pipeline import EvaluationBatch
+from csmisspec_theory.reproduction import (
     WorldSetup,
     check_goal_bias_world,
     evaluate_setup,
@@ -31,9 +32,8 @@ from csmisspec_theory.experiment import (
     run_script,
     script_parser,
     setup_world,
-    theta_star_at,
 )
-from csmisspec_theory.gridworld.evaluation import EvaluationBatch
+from csmisspec_theory.worlds.gridworld import theta_star_at
 
 BoolArray = npt.NDArray[np.bool_]
 
@@ -104,7 +104,9 @@ class Sweep:
 
 
 def _holds(res: EvaluationBatch) -> bool:
-    return bool(res.codes[0] == "B2" and res.entropy_change[0] < 0 and res.regret[0] > 0)
+    return bool(
+        res.classification.classes()[0] == "B2" and res.entropy_change[0] < 0 and res.regret[0] > 0
+    )
 
 
 def _goal_setup(w: cs.Gridworld, k: int) -> tuple[WorldSetup, cs.Prior, BoolArray, BoolArray]:
@@ -121,16 +123,16 @@ def sweep(config: Config) -> Sweep:
             "--sweep varies K with its default θ*: drop --theta-star-index"
         )
     w = world(config)
-    setup, prior, robot, human = _goal_setup(w, config.k)
+    setup, _, robot, human = _goal_setup(w, config.k)
     betas = tuple(
         beta
         for beta in SWEEP_BETAS
-        if _holds(evaluate_setup(setup, robot, human, prior, beta, keep_probs=False))
+        if _holds(evaluate_setup(setup, robot, human, beta, keep_probs=False))
     )
     ks = []
     for k in SWEEP_KS:
-        setup, prior, robot, human = _goal_setup(w, k)
-        if _holds(evaluate_setup(setup, robot, human, prior, config.beta, keep_probs=False)):
+        setup, _prior, robot, human = _goal_setup(w, k)
+        if _holds(evaluate_setup(setup, robot, human, config.beta, keep_probs=False)):
             ks.append(k)
     return Sweep(betas, tuple(ks))
 
@@ -148,9 +150,9 @@ def main(config: Config) -> dict[str, float | str]:
         f"the best of those beats every goal-ending one by {check.margin:+.4f} (needs > 0)"
     )
     robot, human = goal_bias_tuple(setup)
-    res = evaluate_setup(setup, robot, human, prior, config.beta)
+    res = evaluate_setup(setup, robot, human, config.beta)
     out: dict[str, float | str] = {
-        "class": str(res.codes[0]),
+        "class": str(res.classification.classes()[0]),
         "entropy_change": float(res.entropy_change[0]),
         "regret": float(res.regret[0]),
     }

@@ -17,7 +17,7 @@ import argparse
 from dataclasses import dataclass
 
 import csmisspec_theory as cs
-from csmisspec_theory.experiment import (
+from csmisspec_theory.reproduction import (
     check_goal_bias_world,
     evaluate_setup,
     goal_bias_tuple,
@@ -25,8 +25,8 @@ from csmisspec_theory.experiment import (
     run_script,
     script_parser,
     setup_world,
-    theta_star_at,
 )
+from csmisspec_theory.worlds.gridworld import theta_star_at
 
 SMOKE = {"first_seed": 270, "seeds": 10}  # the --smoke preset: around the packaged world's seed
 MAX_SIZE = 40  # the scan solves one master set per seed; larger grids belong to a cluster
@@ -91,7 +91,7 @@ def main(config: Config) -> Scan:
             continue
         valid += 1
         robot, human = goal_bias_tuple(setup)
-        res = evaluate_setup(setup, robot, human, prior, config.beta, keep_probs=False)
+        res = evaluate_setup(setup, robot, human, config.beta, keep_probs=False)
         dh, rg = float(res.entropy_change[0]), float(res.regret[0])
         regret_positive += rg > 0
         entropy_negative += dh < 0

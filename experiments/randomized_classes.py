@@ -22,15 +22,14 @@ from typing import Literal
 import numpy as np
 
 import csmisspec_theory as cs
-from csmisspec_theory.experiment import (
+from csmisspec_theory.reproduction import (
     nonnegative_int,
     run_randomized,
     run_script,
     script_parser,
     setup_world,
-    theta_star_at,
 )
-from csmisspec_theory.gridworld import PAPER_SEEDS
+from csmisspec_theory.worlds.gridworld import PAPER_SEEDS, theta_star_at
 
 SMOKE = {"k": 24, "per_class": 2}  # the --smoke preset
 
@@ -87,7 +86,6 @@ def main(config: Config) -> dict[str, dict[str, float]]:
     setups = [setup_world(name, w, prior, theta_star) for name, w in environments(config)]
     run = run_randomized(
         setups,
-        prior,
         config.beta,
         np.random.default_rng(config.seed),
         per_class=config.per_class,
@@ -97,8 +95,8 @@ def main(config: Config) -> dict[str, dict[str, float]]:
     summary: dict[str, dict[str, float]] = {}
     print(f"{'class':6} {'N':>4} {'mean ΔH':>9} {'median ΔH':>10} {'mean regret':>12}")
     for code in ("A1", "A2", "A3", "B2", "B3"):
-        dh = np.concatenate([r.entropy_change[r.codes == code] for r in run.results])
-        rg = np.concatenate([r.regret[r.codes == code] for r in run.results])
+        dh = run.pooled("entropy_change", code)
+        rg = run.pooled("regret", code)
         summary[code] = {
             "n": float(dh.size),
             "mean_entropy_change": float(dh.mean()),

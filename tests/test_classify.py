@@ -69,17 +69,24 @@ def _oracle(
     else:
         rel = "DISJOINT"
 
-    # v* over the union; "x attains v*" means v(x) >= v* - tol.
-    v_star = max([v[x] for x in robot] + [v[x] for x in human])
+    # v* over the union. Tie classes (SPEC §2.2, revised): sort the union's values; a gap
+    # larger than tol between neighbours starts a new class. "x attains v*" means x is in the
+    # highest class; "x maximises v over C_H" means x is in the highest class present in C_H.
+    union = list(dict.fromkeys(robot + human))
+    max(v[x] for x in union)
+    ranked = sorted(union, key=lambda x: -v[x])
+    level = {ranked[0]: 0}
+    for above, below in itertools.pairwise(ranked):
+        level[below] = level[above] + (1 if v[above] - v[below] > tol else 0)
 
     def attains(x: Hashable) -> bool:
-        return v[x] >= v_star - tol
+        return level[x] == 0
 
-    # The human's choice: a maximiser over C_H (within tol), preferring one in C_R, then the
-    # first in the order of C_H.
+    # The human's choice: a maximiser over C_H, preferring one in C_R, then the first in the
+    # order of C_H.
     if human_choice is None:
-        top_h = max(v[x] for x in human)
-        maximisers = [x for x in human if v[x] >= top_h - tol]
+        top_level = min(level[x] for x in human)
+        maximisers = [x for x in human if level[x] == top_level]
         preferred = [x for x in maximisers if in_r(x)]
         c_h = preferred[0] if preferred else maximisers[0]
     else:
@@ -151,14 +158,19 @@ def _assert_definition(
     """The defining conditions of the code that ``c`` carries (SPEC §2.2, Table 1)."""
     R, H = set(robot), set(human)
     v_star = max(v[x] for x in R | H)
-    attained = {x for x in R | H if v[x] >= v_star - tol}
+    # Tie classes (SPEC §2.2): chains of gaps within tol from the top are one class.
+    levels = sorted({v[x] for x in R | H}, reverse=True)
+    cut = next((b for a, b in itertools.pairwise(levels) if a - b > tol), -float("inf"))
+    attained = {x for x in R | H if v[x] > cut}
     in_both = bool(attained & (R & H))
     in_robot_only = bool(attained & (R - H))
     c_h = c.human_choice
     top_h = max(v[x] for x in H)
     assert c_h in H
     if not explicit:
-        assert v[c_h] >= top_h - tol, "an optimal human picks a maximiser over C_H"
+        between = [v[x] for x in R | H if v[c_h] <= v[x] <= top_h]
+        chain = sorted(set(between), reverse=True)
+        assert all(a - b <= tol for a, b in itertools.pairwise(chain)), "c_H maximises over C_H"
     assert c.v_star == v_star
     assert c.best in attained
     assert c.code.name != "B1"

@@ -123,7 +123,7 @@ def test_goal_bias_figures_quoted_in_the_prose_are_current(
     """The C8 figures the README, the pages and the docstring quote are what the code computes."""
     import runpy
 
-    from csmisspec_theory.experiment import (
+    from csmisspec_theory.reproduction import (
         check_goal_bias_world,
         evaluate_setup,
         goal_bias_tuple,
@@ -133,15 +133,15 @@ def test_goal_bias_figures_quoted_in_the_prose_are_current(
     prior = cs.circle_prior()
     setup = setup_world("g", cs.goal_bias_gridworld(), prior, cs.default_theta_star())
     robot, human = goal_bias_tuple(setup)
-    res = evaluate_setup(setup, robot, human, prior, 1.0)
-    at_two = evaluate_setup(setup, robot, human, prior, 2.0)
+    res = evaluate_setup(setup, robot, human, 1.0)
+    at_two = evaluate_setup(setup, robot, human, 2.0)
     experiments = ROOT / "experiments"
     scan_module = runpy.run_path(str(experiments / "goal_bias_worlds.py"))
     scan = scan_module["main"](scan_module["Config"]())
     goal_module = runpy.run_path(str(experiments / "goal_bias.py"))
     sweep = goal_module["sweep"](goal_module["Config"]())
     capsys.readouterr()
-    assert scan.most_negative == cs.gridworld.GOAL_BIAS_SEED
+    assert scan.most_negative == cs.worlds.gridworld.GOAL_BIAS_SEED
     assert len(scan.opposite_sign) == 1  # "only one world of the 979"
 
     def minus(text: str) -> str:

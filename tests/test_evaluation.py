@@ -10,20 +10,20 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from csmisspec_theory.choices import MisspecificationClass
+from csmisspec_theory.core.choices import MisspecificationClass
+from csmisspec_theory.core.pipeline import PairEvaluation
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
-from csmisspec_theory.gridworld import (
+from csmisspec_theory.feedback import evaluate_pair, evaluate_pairs
+from csmisspec_theory.strategies._grid import gridworlds
+from csmisspec_theory.worlds.gridworld import (
     Gridworld,
-    PairEvaluation,
-    evaluate_pair,
-    evaluate_pairs,
+    circle_prior,
+    default_theta_star,
     goal_bias_gridworld,
     master_choice_set,
     optimal_trajectory,
     paper_gridworlds,
 )
-from csmisspec_theory.inference import circle_prior, default_theta_star
-from csmisspec_theory.strategies._grid import gridworlds
 
 
 @functools.cache

@@ -11,9 +11,12 @@ from hypothesis import given
 from hypothesis.errors import InvalidArgument
 
 from csmisspec_theory.errors import CsMisspecError, InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.gridworld import (
+from csmisspec_theory.strategies._grid import gridworlds, lava_grids
+from csmisspec_theory.worlds.gridworld import (
     ACTION_NAMES,
     Gridworld,
+    circle_prior,
+    default_theta_star,
     generate_lava,
     goal_bias_gridworld,
     load_lava,
@@ -22,8 +25,6 @@ from csmisspec_theory.gridworld import (
     save_lava,
     seeded_gridworld,
 )
-from csmisspec_theory.inference import circle_prior, default_theta_star
-from csmisspec_theory.strategies._grid import gridworlds, lava_grids
 
 MOVES = {
     "N": (-1, 0),
@@ -263,7 +264,7 @@ def test_paper_gridworlds_are_fixed() -> None:
 
 
 def test_seeded_gridworld_is_the_recipe_of_the_builtin_worlds() -> None:
-    from csmisspec_theory.gridworld import GOAL_BIAS_SEED, PAPER_SEEDS, generate_lava
+    from csmisspec_theory.worlds.gridworld import GOAL_BIAS_SEED, PAPER_SEEDS, generate_lava
 
     for seed, world in zip(PAPER_SEEDS, paper_gridworlds(), strict=True):
         assert np.array_equal(seeded_gridworld(seed).lava, world.lava)
@@ -305,7 +306,7 @@ def test_goal_bias_world_properties() -> None:
     # by hand: lava-free for the whole horizon costs horizon · √½
     assert worst_free == pytest.approx(-world.horizon * np.sqrt(0.5), abs=1e-12)
     # and the goal-bias tuple is B2 under the package's classifier
-    from csmisspec_theory.choices import MisspecificationClass, classify
+    from csmisspec_theory.core.choices import MisspecificationClass, classify
 
     result = classify(master, at_goal, lambda t: t.return_under(theta_star), tol=1e-9)
     assert result.code is MisspecificationClass.B2

@@ -10,19 +10,20 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from csmisspec_theory.core.inference import Prior
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.gridworld import (
+from csmisspec_theory.strategies._grid import gridworlds
+from csmisspec_theory.worlds.gridworld import (
     MASTER_SET_TOL,
     Gridworld,
     Trajectory,
+    circle_prior,
     master_choice_set,
     optimal_trajectories,
     optimal_trajectory,
     optimal_values,
     rollout,
 )
-from csmisspec_theory.inference import Prior, circle_prior
-from csmisspec_theory.strategies._grid import gridworlds
 
 # Independent re-statement of SPEC §3's action list (not imported from the package).
 MOVES = [(-1, 0), (-1, 1), (0, 1), (1, 1), (1, 0), (1, -1), (0, -1), (-1, -1)]
@@ -228,7 +229,7 @@ def test_batched_equals_single_and_chunking_is_invisible(
 
 
 def test_value_and_return_agree_on_paper_world() -> None:
-    from csmisspec_theory.gridworld import paper_gridworlds
+    from csmisspec_theory.worlds.gridworld import paper_gridworlds
 
     world = paper_gridworlds()[0]
     thetas = circle_prior(72).thetas

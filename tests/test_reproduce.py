@@ -15,17 +15,18 @@ from click.testing import CliRunner
 
 import csmisspec_theory as cs
 from csmisspec_theory.cli import main
-from csmisspec_theory.experiment import (
+from csmisspec_theory.plotting import FIGURES
+from csmisspec_theory.reproduction import (
     GoalBiasWorldCheck,
+    ReproductionConfig,
     WorldSetup,
     check_goal_bias_world,
     evaluate_setup,
     exact_enumeration,
     goal_bias_tuple,
+    reproduce,
     setup_world,
 )
-from csmisspec_theory.plotting import FIGURES
-from csmisspec_theory.reproduce import ReproductionConfig, reproduce
 
 EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"
 TEXT_OUTPUTS = [
@@ -165,13 +166,13 @@ def test_array_evaluation_equals_pair_evaluation() -> None:
     for i, (a, b) in enumerate(pairs):
         r[i, list(a)] = True
         h[i, list(b)] = True
-    arrays = evaluate_setup(setup, r, h, prior, 1.0)
+    arrays = evaluate_setup(setup, r, h, 1.0)
     objects = cs.evaluate_pairs(setup.world, setup.master, pairs, ts, prior, 1.0)
     for i, ev in enumerate(objects):
         assert ev.entropy_change == arrays.entropy_change[i]
         assert ev.regret == arrays.regret[i]
         assert ev.human_choice_index == arrays.human_choice[i]
-        assert str(ev.classification.code) == arrays.codes[i]
+        assert ev.classification.code is arrays.classification.classes()[i]
 
 
 def test_exact_enumeration_matches_brute_force() -> None:
@@ -179,7 +180,7 @@ def test_exact_enumeration_matches_brute_force() -> None:
     prior = cs.circle_prior(24)
     ts = cs.default_theta_star(24)
     setup = setup_world("w", cs.paper_gridworlds()[0], prior, ts)
-    ex = exact_enumeration(setup, prior, 1.0, 4)
+    ex = exact_enumeration(setup, 1.0, 4)
     sub = setup.master[:4]
     total: dict[str, list[float]] = {}
     for rmask in range(1, 16):
@@ -296,7 +297,7 @@ def test_goal_bias_world_scan_finds_the_packaged_world(
 ) -> None:
     """Scanning the seeds around GOAL_BIAS_SEED finds the packaged world showing C8."""
     module = runpy.run_path(str(EXPERIMENTS / "goal_bias_worlds.py"))
-    seed = cs.gridworld.GOAL_BIAS_SEED
+    seed = cs.worlds.gridworld.GOAL_BIAS_SEED
     scan = module["main"](module["Config"](first_seed=seed - 2, seeds=5))
     assert [row[0] for row in scan.c8] == [seed]
     assert scan.most_negative == seed
@@ -395,7 +396,7 @@ def _script(name: str) -> dict:
 
 
 def _config(module: dict, argv: list[str]) -> object:
-    from csmisspec_theory.experiment import script_config
+    from csmisspec_theory.reproduction import script_config
 
     return script_config(module["Config"], module["parser"]().parse_args(argv), module["SMOKE"])
 

@@ -8,8 +8,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import csmisspec_theory as cs
-from csmisspec_theory.choices import classify_masks
-from csmisspec_theory.sampling import (
+from csmisspec_theory.core.choices import classify_masks
+from csmisspec_theory.core.sampling import (
     enumerate_pairs,
     sample_class_tuples,
     sample_tuples,

@@ -8,7 +8,7 @@ import numpy as np
 from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 
-from csmisspec_theory.gridworld.world import Gridworld
+from csmisspec_theory.worlds.gridworld.world import Gridworld
 
 __all__ = ["gridworlds", "lava_grids", "lava_values"]
 

@@ -6,7 +6,7 @@ Writes ``my_lava.csv`` (an example map) into the current directory, then loads i
 import numpy as np
 
 import csmisspec_theory as cs
-from csmisspec_theory.gridworld import load_lava, save_lava
+from csmisspec_theory.worlds.gridworld import load_lava, save_lava
 
 # A map is an (H, W) grid of lava intensities in [0, 1]. As text: one row per line, values
 # separated by commas or spaces, '#' starts a comment line. A .npy array works too.

@@ -22,68 +22,47 @@ from __future__ import annotations
 import math
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory._validate import is_real
 from csmisspec_theory.errors import (
     ImpossibleObservationError,
     InvalidArgumentError,
     InvalidTypeError,
+)
+from csmisspec_theory.validation import (
+    TIE_TOL,
+    check_beta,
+    check_index,
+    float_array,
+    readonly,
 )
 
 __all__ = [
     "ARGMAX_TOL",
     "Belief",
     "BeliefBatch",
+    "Observation",
     "Prior",
-    "circle_prior",
-    "default_theta_star",
-    "default_theta_star_index",
     "linear_rewards",
     "posterior",
     "posterior_batch",
+    "posterior_sequence",
+    "posterior_values",
+    "posterior_values_batch",
 ]
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 IntArray = npt.NDArray[np.intp]
 
-ARGMAX_TOL = 1e-9
-"""Values within this of the maximum count as maximisers (``β = +inf`` and the planner)."""
+ARGMAX_TOL = TIE_TOL
+"""Values within this of the maximum count as maximisers (``β = +inf``); the package's one tie
+tolerance, :data:`csmisspec_theory.validation.TIE_TOL`."""
 
 # Bytes of the largest (chunk, K, n) temporary that posterior_batch allocates.
 _CHUNK_BYTES = 2**20
-
-
-def _float_array(value: Any, name: str, ndim: int) -> FloatArray:
-    """Convert to a float64 array of the given rank, rejecting non-numeric and non-finite."""
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidTypeError(f"{name} must be an array of real numbers, got {value!r}") from None
-    if arr.ndim != ndim:
-        raise InvalidArgumentError(f"{name} must be {ndim}-dimensional, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
-        raise InvalidArgumentError(f"{name} must be finite; it holds NaN or infinite values")
-    return arr
-
-
-def _readonly(arr: FloatArray) -> FloatArray:
-    out: FloatArray = np.array(arr, dtype=np.float64, copy=True)
-    out.setflags(write=False)
-    return out
-
-
-def _check_beta(beta: object) -> float:
-    if not is_real(beta):
-        raise InvalidTypeError(f"beta must be a real number, got {beta!r}")
-    b = float(beta)
-    if math.isnan(b) or b < 0:
-        raise InvalidArgumentError(f"beta must be a non-negative number or +inf, got {beta!r}")
-    return b
 
 
 def _row_sum(a: FloatArray) -> FloatArray:
@@ -119,7 +98,7 @@ class Prior:
     __slots__ = ("_thetas", "_weights")
 
     def __init__(self, thetas: npt.ArrayLike, weights: npt.ArrayLike | None = None) -> None:
-        grid = _float_array(thetas, "thetas", 2)
+        grid = float_array(thetas, "thetas", 2)
         if grid.shape[0] < 1 or grid.shape[1] < 1:
             raise InvalidArgumentError(
                 f"thetas must have shape (K, d) with K, d >= 1, got {grid.shape}"
@@ -128,7 +107,7 @@ class Prior:
         if weights is None:
             w = np.full(k, 1.0 / k)
         else:
-            raw = _float_array(weights, "weights", 1)
+            raw = float_array(weights, "weights", 1)
             if raw.shape != (k,):
                 raise InvalidArgumentError(
                     f"weights must have shape ({k},) to match thetas, got {raw.shape}"
@@ -141,8 +120,8 @@ class Prior:
             with np.errstate(under="ignore"):
                 scaled = raw / top  # scale first: the sum of weights near 1e308 overflows
                 w = scaled / math.fsum(scaled.tolist())
-        self._thetas: FloatArray = _readonly(grid)
-        self._weights: FloatArray = _readonly(w)
+        self._thetas: FloatArray = readonly(grid)
+        self._weights: FloatArray = readonly(w)
 
     @property
     def thetas(self) -> FloatArray:
@@ -169,74 +148,6 @@ class Prior:
 
     def __repr__(self) -> str:
         return f"Prior(K={self.k}, d={self.dim})"
-
-
-def circle_prior(k: int = 72, w_goal: float = 2.0) -> Prior:
-    r"""The paper's prior: ``K`` points on the unit circle of ``(w_lava, w_alive)``.
-
-    Point ``k`` has angle ``φ_k = 2πk/K`` and parameters
-    ``θ_k = (cos φ_k, w_goal, sin φ_k)`` in the order ``(w_lava, w_goal, w_alive)``; weights are
-    uniform (paper, Section 4.1; SPEC §2.4).
-
-    Args:
-        k: The number of grid points, ``≥ 1``.
-        w_goal: The fixed goal weight.
-
-    Returns:
-        The :class:`Prior`, ``.thetas`` of shape ``(k, 3)``.
-
-    Raises:
-        InvalidArgumentError: If ``k < 1`` or ``w_goal`` is not finite.
-
-    Notes:
-        The paper writes "the circle where ``w_lava + w_alive = 1``"; a circle needs
-        ``w_lava² + w_alive² = 1``, which is what we use.
-
-    Examples:
-        >>> circle_prior(4).thetas.round(12).tolist()
-        [[1.0, 2.0, 0.0], [0.0, 2.0, 1.0], [-1.0, 2.0, 0.0], [-0.0, 2.0, -1.0]]
-    """
-    kk = _check_k(k)
-    if not is_real(w_goal):
-        raise InvalidTypeError(f"w_goal must be a real number, got {w_goal!r}")
-    if not math.isfinite(float(w_goal)):
-        raise InvalidArgumentError(f"w_goal must be finite, got {w_goal!r}")
-    phi = 2.0 * np.pi * np.arange(kk) / kk
-    thetas = np.stack([np.cos(phi), np.full(kk, float(w_goal)), np.sin(phi)], axis=1)
-    return Prior(thetas)
-
-
-def _check_k(k: int) -> int:
-    if isinstance(k, bool) or not isinstance(k, int | np.integer):
-        raise InvalidTypeError(f"k must be an integer, got {k!r}")
-    if k < 1:
-        raise InvalidArgumentError(f"k must be at least 1, got {k}")
-    return int(k)
-
-
-def default_theta_star_index(k: int = 72) -> int:
-    """Index of the default true parameters in :func:`circle_prior`: the point nearest 225°.
-
-    ``⌊5K/8 + ½⌋ mod K`` (halves rounded up); 45 for ``K = 72``.
-
-    Examples:
-        >>> default_theta_star_index(72)
-        45
-    """
-    kk = _check_k(k)
-    return (5 * kk + 4) // 8 % kk
-
-
-def default_theta_star(k: int = 72, w_goal: float = 2.0) -> FloatArray:
-    """The default true parameters ``θ*``: lava and living both costly (SPEC §2.4).
-
-    The grid point of :func:`circle_prior` nearest 225°, ``(−√½, 2, −√½)`` for ``K = 72``.
-
-    Examples:
-        >>> default_theta_star().round(6).tolist()
-        [-0.707107, 2.0, -0.707107]
-    """
-    return np.array(circle_prior(k, w_goal).thetas[default_theta_star_index(k)])
 
 
 def linear_rewards(thetas: npt.ArrayLike, features: npt.ArrayLike) -> FloatArray:
@@ -301,8 +212,8 @@ class Belief:
     thetas: FloatArray
 
     def __post_init__(self) -> None:
-        probs = _float_array(self.probs, "probs", 1)
-        thetas = _float_array(self.thetas, "thetas", 2)
+        probs = float_array(self.probs, "probs", 1)
+        thetas = float_array(self.thetas, "thetas", 2)
         if thetas.shape[0] != probs.shape[0]:
             raise InvalidArgumentError(
                 f"probs has {probs.shape[0]} entries but thetas has {thetas.shape[0]} rows"
@@ -350,8 +261,8 @@ class BeliefBatch:
     thetas: FloatArray
 
     def __post_init__(self) -> None:
-        probs = _float_array(self.probs, "probs", 2)
-        thetas = _float_array(self.thetas, "thetas", 2)
+        probs = float_array(self.probs, "probs", 2)
+        thetas = float_array(self.thetas, "thetas", 2)
         if thetas.shape[0] != probs.shape[1]:
             raise InvalidArgumentError(
                 f"probs has {probs.shape[1]} columns but thetas has {thetas.shape[0]} rows"
@@ -375,6 +286,54 @@ class BeliefBatch:
     def means(self) -> FloatArray:
         """Mean parameters, shape ``(P, d)``; row ``p`` equals ``self[p].mean()``."""
         return _means(self.probs, self.thetas)
+
+
+@dataclass(frozen=True, eq=False)
+class Observation:
+    r"""One piece of feedback, reduced to what inference needs (SPEC §6.1).
+
+    An observation is (choice set, chosen element, grounding); for inference the grounding only
+    matters through the value matrix ``U[k, c] = E_{ξ∼ψ_θk(c)}[r_θk(ξ)]``: one row per prior
+    parameter, one column per element of the choice set. For a θ-independent grounding with
+    feature expectations ``Φ`` ``(n, d)``, ``U = Φ θᵀ`` (:meth:`linear`).
+
+    Attributes:
+        values: ``U``, shape ``(K, n)``, finite.
+        chosen: Column ``0 ≤ chosen < n`` of the chosen element.
+
+    Raises:
+        InvalidArgumentError: For a value matrix that is not a finite, non-empty ``(K, n)``
+            array, or a chosen column out of range.
+
+    Examples:
+        >>> prior = Prior([[1.0], [-1.0]])
+        >>> obs = Observation.linear([[0.0], [1.0]], 1, prior)
+        >>> obs.values.tolist(), obs.chosen
+        ([[0.0, 1.0], [-0.0, -1.0]], 1)
+    """
+
+    values: FloatArray
+    chosen: int
+
+    def __post_init__(self) -> None:
+        u = float_array(self.values, "values", 2)
+        if u.shape[0] < 1 or u.shape[1] < 1:
+            raise InvalidArgumentError(
+                f"values must have shape (K, n) with K, n >= 1, got {u.shape}"
+            )
+        object.__setattr__(self, "values", readonly(u))
+        object.__setattr__(self, "chosen", check_index(self.chosen, u.shape[1]))
+
+    @classmethod
+    def linear(cls, features: npt.ArrayLike, chosen: int, prior: Prior) -> Observation:
+        """The observation of a θ-independent grounding: ``U = Φ θᵀ`` over the prior's grid."""
+        f = float_array(features, "features", 2)
+        if f.shape[1] != prior.dim:
+            raise InvalidArgumentError(
+                f"features have {f.shape[1]} columns but the prior's parameters have dimension "
+                f"{prior.dim}"
+            )
+        return cls(linear_rewards(prior.thetas, f), chosen)
 
 
 def posterior(features: npt.ArrayLike, chosen: int, prior: Prior, beta: float = 1.0) -> Belief:
@@ -406,21 +365,85 @@ def posterior(features: npt.ArrayLike, chosen: int, prior: Prior, beta: float = 
         >>> b.probs.round(4).tolist()
         [0.7311, 0.2689]
     """
-    f = _float_array(features, "features", 2)
+    f = float_array(features, "features", 2)
     n = f.shape[0]
     if n == 0:
         raise InvalidArgumentError("features is empty; a choice set needs at least one element")
-    idx = _check_index(chosen, n)
+    idx = check_index(chosen, n)
     batch = posterior_batch(f, np.ones((1, n), dtype=bool), np.array([idx]), prior, beta)
     return batch[0]
 
 
-def _check_index(chosen: Any, n: int) -> int:
-    if isinstance(chosen, bool) or not isinstance(chosen, int | np.integer):
-        raise InvalidTypeError(f"chosen must be an integer index, got {chosen!r}")
-    if not 0 <= int(chosen) < n:
-        raise InvalidArgumentError(f"chosen must be in 0..{n - 1}, got {chosen}")
-    return int(chosen)
+def posterior_values(values: npt.ArrayLike, chosen: int, prior: Prior, beta: float = 1.0) -> Belief:
+    r"""The RRiC posterior from a value matrix ``U`` ``(K, n)`` (paper, Eq. 2; SPEC §6.1).
+
+    ``posterior(Φ, c, prior, β)`` is ``posterior_values(Φ θᵀ, c, prior, β)`` to the last bit;
+    this form also serves θ-dependent groundings (world state), where ``U`` is not ``Φ θᵀ``.
+
+    Examples:
+        >>> prior = Prior([[1.0], [-1.0]])
+        >>> posterior_values([[0.0, 1.0], [0.0, -1.0]], 1, prior).probs.round(4).tolist()
+        [0.7311, 0.2689]
+    """
+    obs = Observation(np.asarray(values, dtype=np.float64), chosen)
+    return posterior_sequence([obs], prior, beta)
+
+
+def posterior_sequence(
+    observations: Sequence[Observation], prior: Prior, beta: float = 1.0
+) -> Belief:
+    r"""The posterior after several independent observations: the product of their likelihoods.
+
+    ``B(θ_k | c_1…c_m) ∝ p_k Π_i P(c_i | θ_k, C_i)``, with the log-likelihoods added in the order
+    given. It equals updating on one observation at a time, using each posterior as the next
+    prior (to rounding), and for one observation it is :func:`posterior_values` exactly.
+
+    Args:
+        observations: The observations, each with a value matrix of ``K = prior.k`` rows.
+        prior: The prior.
+        beta: Rationality ``β`` (shared by the observations).
+
+    Raises:
+        InvalidArgumentError: For no observations, a value matrix with the wrong number of rows,
+            or a bad ``beta``.
+        ImpossibleObservationError: With ``beta = inf``, when no parameter with prior mass
+            explains every observation.
+
+    Examples:
+        >>> prior = Prior([[1.0], [-1.0]])
+        >>> obs = Observation.linear([[0.0], [1.0]], 1, prior)
+        >>> posterior_sequence([obs, obs], prior).probs.round(4).tolist()
+        [0.8808, 0.1192]
+    """
+    if not isinstance(prior, Prior):
+        raise InvalidTypeError(f"prior must be a Prior, got {type(prior).__name__}")
+    obs = list(observations)
+    if not obs:
+        raise InvalidArgumentError("observations is empty; give at least one observation")
+    for i, o in enumerate(obs):
+        if not isinstance(o, Observation):
+            raise InvalidTypeError(f"observations[{i}] must be an Observation, got {o!r}")
+        if o.values.shape[0] != prior.k:
+            raise InvalidArgumentError(
+                f"observations[{i}] has {o.values.shape[0]} value rows, the prior has K = "
+                f"{prior.k} parameters"
+            )
+    b = check_beta(beta)
+    if b == 0.0:
+        return Belief._trusted(prior.weights, prior.thetas)
+    ones = [np.ones((1, o.values.shape[1]), dtype=bool) for o in obs]
+    picks = [np.array([o.chosen], dtype=np.intp) for o in obs]
+    if math.isinf(b):
+        lik = _argmax_lik_chunk(obs[0].values, ones[0], picks[0])
+        for o, m, c in zip(obs[1:], ones[1:], picks[1:], strict=True):
+            lik = lik * _argmax_lik_chunk(o.values, m, c)
+        probs = _argmax_posterior(lik, prior.weights, 0)
+    else:
+        loglik = _loglik_chunk(_scaled(obs[0].values, b), ones[0], picks[0])
+        for o, m, c in zip(obs[1:], ones[1:], picks[1:], strict=True):
+            loglik = loglik + _loglik_chunk(_scaled(o.values, b), m, c)
+        probs = _boltzmann_posterior(loglik, prior.weights)
+    return Belief._trusted(readonly(probs[0]), prior.thetas)
 
 
 def posterior_batch(
@@ -435,7 +458,8 @@ def posterior_batch(
     Each case ``p`` is a subset of the rows of a shared feature matrix (the master set), given
     by a membership mask, and the chosen row. Row ``p`` of the result equals
     ``posterior(features[members[p]], position of chosen[p] in that subset, prior, beta)`` to
-    the last bit, whatever the other rows are.
+    the last bit, whatever the other rows are. It is :func:`posterior_values_batch` on the
+    value matrix ``U = Φ θᵀ``.
 
     Args:
         features: Master feature matrix, shape ``(n, d)``.
@@ -466,12 +490,80 @@ def posterior_batch(
     """
     if not isinstance(prior, Prior):
         raise InvalidTypeError(f"prior must be a Prior, got {type(prior).__name__}")
-    f = _float_array(features, "features", 2)
-    n, d = f.shape
-    if d != prior.dim:
+    f = float_array(features, "features", 2)
+    if f.shape[1] != prior.dim:
         raise InvalidArgumentError(
-            f"features have {d} columns but the prior's parameters have dimension {prior.dim}"
+            f"features have {f.shape[1]} columns but the prior's parameters have dimension "
+            f"{prior.dim}"
         )
+    return posterior_values_batch(linear_rewards(prior.thetas, f), members, chosen, prior, beta)
+
+
+def posterior_values_batch(
+    values: npt.ArrayLike,
+    members: npt.ArrayLike,
+    chosen: npt.ArrayLike | Sequence[int],
+    prior: Prior,
+    beta: float = 1.0,
+) -> BeliefBatch:
+    r"""Posteriors for many (choice set, chosen element) cases over one value matrix.
+
+    The batched kernel of every posterior in the package. Row ``p`` is the posterior of the
+    subset ``members[p]`` of the master elements (columns of ``values``) with the chosen column
+    ``chosen[p]``; it does not depend on the other rows, to the last bit.
+
+    Args:
+        values: Master value matrix ``U``, shape ``(K, n)``: ``U[k, c]`` is the value of element
+            ``c`` under parameter ``θ_k`` (SPEC §6.1).
+        members: Membership masks, shape ``(P, n)``, boolean.
+        chosen: Chosen columns, shape ``(P,)``, each inside its set.
+        prior: The prior (``K`` parameters).
+        beta: Rationality, as in :func:`posterior`.
+
+    Returns:
+        A :class:`BeliefBatch` with ``.probs`` of shape ``(P, K)``.
+
+    Raises:
+        InvalidArgumentError: As :func:`posterior_batch`.
+        ImpossibleObservationError: With ``beta = inf``, for a case no parameter can explain.
+
+    Examples:
+        >>> prior = Prior([[1.0], [-1.0]])
+        >>> U = [[0.0, 1.0], [0.0, -1.0]]
+        >>> posterior_values_batch(U, [[True, True]], [1], prior).probs.round(4).tolist()
+        [[0.7311, 0.2689]]
+    """
+    if not isinstance(prior, Prior):
+        raise InvalidTypeError(f"prior must be a Prior, got {type(prior).__name__}")
+    rewards = float_array(values, "values", 2)
+    if rewards.shape[0] != prior.k:
+        raise InvalidArgumentError(
+            f"values must have K = {prior.k} rows (one per prior parameter), got {rewards.shape}"
+        )
+    n = rewards.shape[1]
+    m, c = _check_cases(members, chosen, n)
+    b = check_beta(beta)
+    P, K = m.shape[0], prior.k
+    if b == 0.0:
+        probs = np.broadcast_to(prior.weights, (P, K)).copy()
+        return BeliefBatch(readonly(probs), prior.thetas)
+    x = rewards if math.isinf(b) else _scaled(rewards, b)
+    chunk = max(1, _CHUNK_BYTES // (8 * K * max(n, 1)))
+    out = np.empty((P, K), dtype=np.float64)
+    for lo in range(0, P, chunk):
+        hi = min(P, lo + chunk)
+        if math.isinf(b):
+            lik = _argmax_lik_chunk(x, m[lo:hi], c[lo:hi])
+            out[lo:hi] = _argmax_posterior(lik, prior.weights, lo)
+        else:
+            out[lo:hi] = _boltzmann_posterior(_loglik_chunk(x, m[lo:hi], c[lo:hi]), prior.weights)
+    return BeliefBatch(readonly(out), prior.thetas)
+
+
+def _check_cases(
+    members: npt.ArrayLike, chosen: npt.ArrayLike | Sequence[int], n: int
+) -> tuple[BoolArray, IntArray]:
+    """Validate ``(P, n)`` membership masks and ``(P,)`` chosen columns inside them."""
     m = np.asarray(members)
     if m.dtype != np.bool_:
         raise InvalidTypeError(f"members must be a boolean array, got dtype {m.dtype}")
@@ -497,28 +589,11 @@ def posterior_batch(
     if not np.all(inside):
         bad = int(np.flatnonzero(~inside)[0])
         raise InvalidArgumentError(f"chosen[{bad}] = {c[bad]} is not a member of set {bad}")
-    b = _check_beta(beta)
-
-    P, K = m.shape[0], prior.k
-    if b == 0.0:
-        probs = np.broadcast_to(prior.weights, (P, K)).copy()
-        return BeliefBatch(_readonly(probs), prior.thetas)
-    rewards = linear_rewards(prior.thetas, f)  # (K, n)
-    chunk = max(1, _CHUNK_BYTES // (8 * K * max(n, 1)))
-    out = np.empty((P, K), dtype=np.float64)
-    for lo in range(0, P, chunk):
-        hi = min(P, lo + chunk)
-        if math.isinf(b):
-            out[lo:hi] = _argmax_chunk(rewards, m[lo:hi], c[lo:hi], prior.weights, lo)
-        else:
-            out[lo:hi] = _boltzmann_chunk(rewards, m[lo:hi], c[lo:hi], prior.weights, b)
-    return BeliefBatch(_readonly(out), prior.thetas)
+    return m, c
 
 
-def _boltzmann_chunk(
-    rewards: FloatArray, members: BoolArray, chosen: IntArray, weights: FloatArray, beta: float
-) -> FloatArray:
-    """Posterior rows for finite ``beta > 0`` (log-sum-exp over each set, then over K)."""
+def _scaled(rewards: FloatArray, beta: float) -> FloatArray:
+    """``β · U``, refusing a product beyond the float range."""
     try:
         with np.errstate(over="raise", invalid="raise", under="ignore"):
             x = beta * rewards  # (K, n); underflow to 0 (tiny beta) is harmless
@@ -530,13 +605,24 @@ def _boltzmann_chunk(
         raise InvalidArgumentError(
             f"beta * reward overflows float64 (beta={beta}); rescale the rewards or beta"
         )
+    return x
+
+
+def _loglik_chunk(x: FloatArray, members: BoolArray, chosen: IntArray) -> FloatArray:
+    """Log-likelihoods ``log P(c_p | θ_k, C_p)``, ``(p, K)``, from ``x = β·U`` (log-sum-exp)."""
     masked = np.where(members[:, None, :], x[None, :, :], -np.inf)  # (p, K, n)
     top = masked.max(axis=2)  # (p, K), finite: every set is non-empty
     with np.errstate(under="ignore"):
         # exp(-inf) = 0 for non-members; underflow to 0 is the intended log-sum-exp behaviour.
         scaled = np.exp(masked - top[:, :, None])
         total = _row_sum(scaled)  # in element order: members and masks give the same bits
-        loglik = x[:, chosen].T - top - np.log(total)  # (p, K)
+        loglik: FloatArray = x[:, chosen].T - top - np.log(total)  # (p, K)
+    return loglik
+
+
+def _boltzmann_posterior(loglik: FloatArray, weights: FloatArray) -> FloatArray:
+    """Normalise ``exp(loglik) · p_k`` per row, in log space."""
+    with np.errstate(under="ignore"):
         with np.errstate(divide="ignore"):
             logw = np.where(weights > 0, np.log(np.where(weights > 0, weights, 1.0)), -np.inf)
         lp = loglik + logw[None, :]
@@ -546,17 +632,20 @@ def _boltzmann_chunk(
     return probs
 
 
-def _argmax_chunk(
-    rewards: FloatArray, members: BoolArray, chosen: IntArray, weights: FloatArray, offset: int
-) -> FloatArray:
-    """Posterior rows for ``beta = +inf``: uniform likelihood over the maximisers."""
+def _argmax_lik_chunk(rewards: FloatArray, members: BoolArray, chosen: IntArray) -> FloatArray:
+    """Likelihoods for ``beta = +inf``: ``1/m`` over the ``m`` maximisers, else 0, ``(p, K)``."""
     masked = np.where(members[:, None, :], rewards[None, :, :], -np.inf)  # (p, K, n)
     top = masked.max(axis=2)
     is_max = members[:, None, :] & (rewards[None, :, :] >= top[:, :, None] - ARGMAX_TOL)
     count = is_max.sum(axis=2)  # (p, K) >= 1
     rows = np.arange(members.shape[0])
     chosen_max = is_max[rows, :, chosen]  # (p, K)
-    lik = np.where(chosen_max, 1.0 / count, 0.0)
+    lik: FloatArray = np.where(chosen_max, 1.0 / count, 0.0)
+    return lik
+
+
+def _argmax_posterior(lik: FloatArray, weights: FloatArray, offset: int) -> FloatArray:
+    """Normalise ``lik · p_k`` per row; a row with no mass is an impossible observation."""
     unnorm = lik * weights[None, :]
     total = _row_sum(unnorm)
     if np.any(total <= 0):

@@ -15,29 +15,35 @@ taking at each step the first action (order N, NE, E, SE, S, SW, W, NW) whose va
 from __future__ import annotations
 
 import itertools
-from collections.abc import Iterable, Sequence
+import weakref
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
+from csmisspec_theory.core.inference import Prior, linear_rewards
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.gridworld.world import (
+from csmisspec_theory.validation import TIE_TOL
+from csmisspec_theory.worlds.gridworld.world import (
     ACTION_NAMES,
     Cell,
     Gridworld,
-    _action_index,
+    action_index,
+    check_thetas,
 )
-from csmisspec_theory.inference import ARGMAX_TOL, Prior, linear_rewards
 
 __all__ = [
     "DEFAULT_CHUNK_BYTES",
+    "DP_BACKENDS",
     "MASTER_SET_TOL",
+    "GridworldPlanner",
     "Trajectory",
     "master_choice_set",
     "optimal_trajectories",
     "optimal_trajectory",
     "optimal_values",
+    "planner_for",
     "rollout",
 ]
 
@@ -47,7 +53,7 @@ IntArray = npt.NDArray[np.intp]
 DEFAULT_CHUNK_BYTES = 64 * 2**20
 """Bytes of value tables kept per chunk of parameters (``horizon × S × chunk`` floats)."""
 
-MASTER_SET_TOL = 1e-9
+MASTER_SET_TOL = TIE_TOL
 """Feature counts whose largest componentwise difference is at most this are the same choice."""
 
 
@@ -122,13 +128,13 @@ class Trajectory:
     def return_under(self, theta: npt.ArrayLike) -> float:
         """The return ``θ·φ(ξ)`` under parameters ``theta`` (shape ``(3,)``).
 
-        Computed with :func:`~csmisspec_theory.inference.linear_rewards`, so it agrees to the
+        Computed with :func:`~csmisspec_theory.core.inference.linear_rewards`, so it agrees to the
         last bit with every other return the package computes.
 
         Raises:
             InvalidArgumentError: When ``theta`` is not a finite vector of shape ``(3,)``.
         """
-        t = _thetas(theta, "theta", single=True)
+        t = check_thetas(theta, "theta", single=True)
         with np.errstate(under="ignore"):
             return float(linear_rewards(t, self.features[None, :])[0, 0])
 
@@ -138,22 +144,6 @@ class Trajectory:
             f"Trajectory(T={self.length}, end={self.cells[-1]}, goal={self.ends_at_goal}, "
             f"features=({f[0]:.4g}, {f[1]:.4g}, {f[2]:.4g}))"
         )
-
-
-def _thetas(theta: npt.ArrayLike, name: str, *, single: bool = False) -> FloatArray:
-    """Validate parameters: ``(3,)`` when ``single`` else ``(M, 3)``; returns ``(M, 3)``."""
-    try:
-        arr = np.asarray(theta, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidTypeError(f"{name} must be an array of real numbers, got {theta!r}") from None
-    want = "(3,)" if single else "(M, 3)"
-    if (single and arr.shape != (3,)) or (not single and (arr.ndim != 2 or arr.shape[1] != 3)):
-        raise InvalidArgumentError(
-            f"{name} must have shape {want} (w_lava, w_goal, w_alive), got shape {arr.shape}"
-        )
-    if not np.all(np.isfinite(arr)):
-        raise InvalidArgumentError(f"{name} must be finite; it holds NaN or infinite values")
-    return arr.reshape(-1, 3)
 
 
 def _check_world(world: object) -> Gridworld:
@@ -197,9 +187,7 @@ class _Kernel:
 
 
 def _kernel(world: Gridworld) -> _Kernel:
-    cached = world._cache.get("kernel")
-    if isinstance(cached, _Kernel):
-        return cached
+    """The world's successor structure for the backup (the planner computes it once)."""
     succ = world.successor_table()
     n_states = succ.shape[0]
     n_cols = world.shape[1]
@@ -220,9 +208,7 @@ def _kernel(world: Gridworld) -> _Kernel:
     width = max((len(d) for d in distinct), default=0)
     table = np.array([d + [d[0]] * (width - len(d)) for d in distinct], dtype=np.intp)
     columns = tuple(np.ascontiguousarray(table[:, j]) for j in range(width))
-    kernel = _Kernel(succ, tuple(offsets), irregular, columns)
-    world._cache["kernel"] = kernel
-    return kernel
+    return _Kernel(succ, tuple(offsets), irregular, columns)
 
 
 def _backup(kernel: _Kernel, entry: FloatArray, out: FloatArray) -> None:
@@ -242,43 +228,50 @@ def _backup(kernel: _Kernel, entry: FloatArray, out: FloatArray) -> None:
         out[kernel.irregular] = acc
 
 
-def _solve_chunk(
-    world: Gridworld, thetas: FloatArray, workspace: FloatArray | None = None
-) -> tuple[IntArray, IntArray, FloatArray]:
-    """Solve the DP for a chunk of ``(m, 3)`` parameters and roll out from the start.
+def _numpy_dp(
+    kernel: _Kernel, reward: FloatArray, goal: int, entry: FloatArray, value: FloatArray
+) -> None:
+    """The reference DP backend: fill ``entry`` and ``value`` in place (numpy, exact).
 
-    ``workspace``, when given, is a flat float buffer of at least ``(horizon + 1) · S · m``
-    elements reused across chunks (fresh memory costs page faults).
-
-    Returns:
-        ``(states, lengths, values)``: ``(m, horizon + 1)`` state indices of the rollouts
-        (padded with the final state), ``(m,)`` numbers of moves and ``(m,)`` optimal values
-        ``V_horizon(start)``.
+    ``reward`` is ``(S, m)``: the reward of entering each state. On return, for
+    ``k = 0 … horizon − 1``, ``entry[k][s'] = θ·φ(s') + (0 if s' is the goal else V_k(s'))``,
+    and ``value`` holds ``V_horizon``. States are on the first axis, so every shifted slice of
+    the backup is a contiguous block.
     """
-    kernel = _kernel(world)
-    succ = kernel.succ
-    n_states, horizon = world.n_states, world.horizon
-    goal = world.state_index(world.goal)
-    m = thetas.shape[0]
-    # Rewards of entering each state, (S, m): states on the first axis make every shifted
-    # slice a contiguous block.
-    with np.errstate(under="ignore"):  # tiny θ·φ products may flush to zero: harmless
-        reward = linear_rewards(thetas, world.features.reshape(n_states, 3)).T.copy()
-    # entry[k][s'] = θ·φ(s') + (0 if s' is the goal else V_k(s')), for k = 0 .. horizon − 1.
-    size = (horizon + 1) * n_states * m
-    if workspace is None or workspace.size < size:
-        workspace = np.empty(size, dtype=np.float64)
-    entry = workspace[: horizon * n_states * m].reshape(horizon, n_states, m)
-    value = workspace[horizon * n_states * m : size].reshape(n_states, m)
+    horizon = entry.shape[0]
     entry[0] = reward
     for k in range(1, horizon + 1):
         _backup(kernel, entry[k - 1], value)  # V_k
         if k < horizon:
             np.add(reward, value, out=entry[k])
             entry[k, goal] = reward[goal]
-    start = world.state_index(world.start)
-    values = value[start].copy()
 
+
+DPBackend = Callable[[_Kernel, FloatArray, int, FloatArray, FloatArray], None]
+
+DP_BACKENDS: dict[str, DPBackend] = {"numpy": _numpy_dp}
+"""The DP backends a :class:`GridworldPlanner` can use, by name.
+
+A backend fills the value tables in place (see ``_numpy_dp``); the rollout and its tie rule
+stay shared, so every backend gives the same trajectories. A compiled backend (numba) is added
+here under its own name; ``"numpy"`` is the reference and the default.
+"""
+
+
+def _rollout(
+    kernel: _Kernel, entry: FloatArray, start: int, goal: int
+) -> tuple[IntArray, IntArray]:
+    """Roll the optimal policy out of the value tables, SPEC §3's tie rule.
+
+    At each step take the first action whose value is within ``1e-9`` of the best; stop on
+    entering the goal or after ``horizon`` moves.
+
+    Returns:
+        ``(states, lengths)``: ``(m, horizon + 1)`` state indices (padded with the final state)
+        and ``(m,)`` numbers of moves.
+    """
+    succ = kernel.succ
+    horizon, _, m = entry.shape
     rows = np.arange(m)
     states = np.empty((m, horizon + 1), dtype=np.intp)
     states[:, 0] = start
@@ -289,7 +282,7 @@ def _solve_chunk(
         nxt = succ[current]  # (m, 8)
         q = entry[horizon - t][nxt, rows[:, None]]  # (m, 8)
         best = q.max(axis=1)
-        action = np.argmax(q >= (best - ARGMAX_TOL)[:, None], axis=1)
+        action = np.argmax(q >= (best - TIE_TOL)[:, None], axis=1)
         moved = nxt[rows, action]
         current = np.where(done, current, moved)
         states[:, t] = current
@@ -299,7 +292,123 @@ def _solve_chunk(
         if done.all():
             states[:, t + 1 :] = current[:, None]
             break
-    return states, lengths, values
+    return states, lengths
+
+
+class GridworldPlanner:
+    """The gridworld's exact planner: batched finite-horizon DP, then the rollout (SPEC §3).
+
+    It owns the world's successor kernel and its value-table workspace (reused across calls:
+    fresh memory costs page faults) and is the :class:`~csmisspec_theory.core.pipeline.Planner`
+    the evaluation pipeline calls. :func:`planner_for` keeps one per world.
+
+    Args:
+        world: The gridworld.
+        backend: A name in :data:`DP_BACKENDS` (``"numpy"``, the reference).
+        chunk_size: Parameters solved together; ``None`` keeps the tables near
+            :data:`DEFAULT_CHUNK_BYTES`. It changes memory and speed, never the result.
+
+    Examples:
+        >>> planner = GridworldPlanner(Gridworld(np.zeros((2, 2)), horizon=3))
+        >>> plans, features = planner.plan(np.array([[0.0, 1.0, -1.0]]))
+        >>> plans[0].cells, features.tolist()
+        (((0, 0), (1, 1)), [[0.0, 1.0, 1.0]])
+    """
+
+    def __init__(
+        self, world: Gridworld, *, backend: str = "numpy", chunk_size: int | None = None
+    ) -> None:
+        self.world = _check_world(world)
+        if backend not in DP_BACKENDS:
+            raise InvalidArgumentError(
+                f"backend must be one of {sorted(DP_BACKENDS)}, got {backend!r}"
+            )
+        self.backend = backend
+        self.chunk = _chunk_rows(self.world, chunk_size)
+        self._kernel = _kernel(self.world)
+        self._workspace = np.empty(0, dtype=np.float64)
+
+    def _tables(self, m: int) -> tuple[FloatArray, FloatArray]:
+        """``entry`` ``(horizon, S, m)`` and ``value`` ``(S, m)`` views of the workspace."""
+        horizon, n_states = self.world.horizon, self.world.n_states
+        size = (horizon + 1) * n_states * m
+        if self._workspace.size < size:
+            self._workspace = _workspace(self.world, m)
+        entry = self._workspace[: horizon * n_states * m].reshape(horizon, n_states, m)
+        value = self._workspace[horizon * n_states * m : size].reshape(n_states, m)
+        return entry, value
+
+    def solve(self, thetas: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Run the DP for a chunk of ``(m, 3)`` parameters; the tables live in the workspace.
+
+        Returns:
+            ``(entry, value)``: the tables of the chosen backend (valid until the next call).
+        """
+        world = self.world
+        n_states, m = world.n_states, thetas.shape[0]
+        with np.errstate(under="ignore"):  # tiny θ·φ products may flush to zero: harmless
+            reward = linear_rewards(thetas, world.features.reshape(n_states, 3)).T.copy()
+        entry, value = self._tables(m)
+        DP_BACKENDS[self.backend](self._kernel, reward, world.state_index(world.goal), entry, value)
+        return entry, value
+
+    def values(self, thetas: npt.ArrayLike) -> FloatArray:
+        """``V_horizon(start)`` of each parameter row ``(M, 3)``."""
+        t = check_thetas(thetas, "thetas")
+        start = self.world.state_index(self.world.start)
+        parts = [
+            self.solve(t[lo : lo + self.chunk])[1][start].copy()
+            for lo in range(0, t.shape[0], self.chunk)
+        ]
+        self._release()
+        return np.concatenate(parts) if parts else np.zeros(0, dtype=np.float64)
+
+    def trajectories(self, thetas: npt.ArrayLike) -> list[Trajectory]:
+        """The optimal trajectory of each parameter row ``(M, 3)`` (shared objects when equal)."""
+        t = check_thetas(thetas, "thetas")
+        world = self.world
+        start, goal = world.state_index(world.start), world.state_index(world.goal)
+        cache: dict[bytes, Trajectory] = {}
+        out: list[Trajectory] = []
+        for lo in range(0, t.shape[0], self.chunk):
+            entry, _ = self.solve(t[lo : lo + self.chunk])
+            states, lengths = _rollout(self._kernel, entry, start, goal)
+            for row, length in zip(states, lengths, strict=True):
+                path = row[: length + 1]
+                key = path.tobytes()
+                traj = cache.get(key)
+                if traj is None:
+                    traj = cache[key] = _build(world, path.tolist())
+                out.append(traj)
+        self._release()
+        return out
+
+    def _release(self) -> None:
+        """Free the value tables between calls (a world's planner lives as long as the world)."""
+        self._workspace = np.empty(0, dtype=np.float64)
+
+    def plan(self, thetas: FloatArray) -> tuple[list[Trajectory], FloatArray]:
+        """The pipeline's planner interface: trajectories and their feature counts ``(M, 3)``."""
+        plans = self.trajectories(thetas)
+        feats = np.stack([p.features for p in plans]) if plans else np.zeros((0, 3))
+        return plans, feats
+
+    def __repr__(self) -> str:
+        return f"GridworldPlanner({self.world!r}, backend={self.backend!r})"
+
+
+_PLANNERS: weakref.WeakKeyDictionary[Gridworld, GridworldPlanner] = weakref.WeakKeyDictionary()
+
+
+def planner_for(world: Gridworld, *, chunk_size: int | None = None) -> GridworldPlanner:
+    """The world's planner (one per world and chunk size, kept while the world lives)."""
+    w = _check_world(world)
+    if chunk_size is not None:
+        return GridworldPlanner(w, chunk_size=chunk_size)
+    planner = _PLANNERS.get(w)
+    if planner is None:
+        planner = _PLANNERS[w] = GridworldPlanner(w)
+    return planner
 
 
 MAX_DP_BYTES = 4 * 2**30
@@ -365,22 +474,7 @@ def optimal_trajectories(
         and cells; memory ``O(chunk · horizon · S)``. Ties between actions are broken by
         taking the first action whose value is within ``1e-9`` of the best (SPEC §3).
     """
-    w = _check_world(world)
-    t = _thetas(thetas, "thetas")
-    chunk = _chunk_rows(w, chunk_size)
-    cache: dict[bytes, Trajectory] = {}
-    out: list[Trajectory] = []
-    workspace = _workspace(w, min(chunk, t.shape[0]))
-    for lo in range(0, t.shape[0], chunk):
-        states, lengths, _ = _solve_chunk(w, t[lo : lo + chunk], workspace)
-        for row, length in zip(states, lengths, strict=True):
-            path = row[: length + 1]
-            key = path.tobytes()
-            traj = cache.get(key)
-            if traj is None:
-                traj = cache[key] = _build(w, path.tolist())
-            out.append(traj)
-    return out
+    return planner_for(world, chunk_size=chunk_size).trajectories(thetas)
 
 
 def optimal_trajectory(world: Gridworld, theta: npt.ArrayLike) -> Trajectory:
@@ -397,7 +491,7 @@ def optimal_trajectory(world: Gridworld, theta: npt.ArrayLike) -> Trajectory:
         >>> optimal_trajectory(world, [0.0, 1.0, -1.0]).cells
         ((0, 0), (1, 1))
     """
-    return optimal_trajectories(world, _thetas(theta, "theta", single=True))[0]
+    return optimal_trajectories(world, check_thetas(theta, "theta", single=True))[0]
 
 
 def optimal_values(
@@ -425,14 +519,7 @@ def optimal_values(
         >>> optimal_values(world, [[0.0, 1.0, -1.0], [0.0, 1.0, 1.0]]).tolist()
         [0.0, 4.0]
     """
-    w = _check_world(world)
-    t = _thetas(thetas, "thetas")
-    chunk = _chunk_rows(w, chunk_size)
-    workspace = _workspace(w, min(chunk, t.shape[0]))
-    parts = [
-        _solve_chunk(w, t[lo : lo + chunk], workspace)[2] for lo in range(0, t.shape[0], chunk)
-    ]
-    return np.concatenate(parts) if parts else np.zeros(0, dtype=np.float64)
+    return planner_for(world, chunk_size=chunk_size).values(thetas)
 
 
 def rollout(world: Gridworld, actions: Iterable[int | str]) -> Trajectory:
@@ -461,7 +548,7 @@ def rollout(world: Gridworld, actions: Iterable[int | str]) -> Trajectory:
     succ = w.successor_table()
     goal = w.state_index(w.goal)
     states = [w.state_index(w.start)]
-    acts = [_action_index(a) for a in actions]
+    acts = [action_index(a) for a in actions]
     for i, a in enumerate(acts):
         if states[-1] == goal and len(states) > 1:
             raise InvalidArgumentError(
@@ -500,11 +587,11 @@ def master_choice_set(
 
     Raises:
         InvalidTypeError: For a world that is not a :class:`Gridworld` or a prior that is
-            not a :class:`~csmisspec_theory.inference.Prior`.
+            not a :class:`~csmisspec_theory.core.inference.Prior`.
         InvalidArgumentError: For a prior whose dimension is not 3.
 
     Examples:
-        >>> from csmisspec_theory.inference import circle_prior
+        >>> from csmisspec_theory.worlds.gridworld import circle_prior
         >>> world = Gridworld(np.zeros((3, 3)), horizon=4)
         >>> [(t.length, t.ends_at_goal) for t in master_choice_set(world, circle_prior(8))]
         [(4, True), (2, True)]

@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Sequence
 from typing import Any
 
-import networkx as nx
 import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.validation import as_int
 
 __all__ = [
     "ACTIONS",
@@ -18,6 +17,10 @@ __all__ = [
     "FEATURE_NAMES",
     "Cell",
     "Gridworld",
+    "action_index",
+    "as_cell",
+    "check_thetas",
+    "validate_lava",
 ]
 
 Cell = tuple[int, int]
@@ -45,19 +48,12 @@ They match the parameters ``θ = (w_lava, w_goal, w_alive)``, in that order.
 """
 
 
-def _as_int(value: object, name: str) -> int:
-    """Return ``value`` as a Python int, rejecting bools, floats and non-numbers."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise InvalidTypeError(f"{name} must be an integer, got {value!r} ({type(value).__name__})")
-    return int(value)
-
-
-def _as_cell(value: object, name: str, shape: tuple[int, int]) -> Cell:
+def as_cell(value: object, name: str, shape: tuple[int, int]) -> Cell:
     """Validate a ``(row, col)`` pair inside a grid of ``shape``."""
     if isinstance(value, str | bytes) or not isinstance(value, Sequence) or len(value) != 2:
         raise InvalidTypeError(f"{name} must be a (row, col) pair of integers, got {value!r}")
-    row = _as_int(value[0], f"{name}[0] (row)")
-    col = _as_int(value[1], f"{name}[1] (col)")
+    row = as_int(value[0], f"{name}[0] (row)")
+    col = as_int(value[1], f"{name}[1] (col)")
     n_rows, n_cols = shape
     if not (0 <= row < n_rows and 0 <= col < n_cols):
         raise InvalidArgumentError(
@@ -159,7 +155,7 @@ class Gridworld:
     """
 
     __slots__ = (
-        "_cache",
+        "__weakref__",
         "_features",
         "_goal",
         "_graph",
@@ -179,11 +175,11 @@ class Gridworld:
     ) -> None:
         lava_arr = validate_lava(lava)
         shape = (int(lava_arr.shape[0]), int(lava_arr.shape[1]))
-        horizon_int = _as_int(horizon, "horizon")
+        horizon_int = as_int(horizon, "horizon")
         if horizon_int < 1:
             raise InvalidArgumentError(f"horizon must be an integer >= 1, got {horizon_int}")
-        start_cell = _as_cell(start, "start", shape)
-        goal_cell = (shape[0] - 1, shape[1] - 1) if goal is None else _as_cell(goal, "goal", shape)
+        start_cell = as_cell(start, "start", shape)
+        goal_cell = (shape[0] - 1, shape[1] - 1) if goal is None else as_cell(goal, "goal", shape)
         if start_cell == goal_cell:
             raise InvalidArgumentError(
                 f"start and goal must be different cells, both are {start_cell!r}"
@@ -199,13 +195,14 @@ class Gridworld:
         features[:, :, 2] = 1.0
         features.setflags(write=False)
         self._features = features
-        self._graph = self._build_graph(shape)
+        self._graph: Any = None  # built on first use: networkx is imported only then
         self._successors: npt.NDArray[np.intp] | None = None
-        self._cache: dict[str, object] = {}  # derived planning tables (see planning.py)
 
     @staticmethod
     def _build_graph(shape: tuple[int, int]) -> Any:
         """Build the state graph: one edge per distinct (cell, successor), labelled by actions."""
+        import networkx as nx
+
         n_rows, n_cols = shape
         graph = nx.DiGraph()
         graph.add_nodes_from((r, c) for r in range(n_rows) for c in range(n_cols))
@@ -266,8 +263,11 @@ class Gridworld:
         lead there. Border cells have a self-loop shared by every off-grid action. The goal
         keeps its out-edges: termination is the episode's rule, not the graph's.
 
-        Treat it as read-only; the world's planning tables are derived from it once.
+        Treat it as read-only; the world's planning tables are derived from it once. It is
+        built on first access (importing networkx then).
         """
+        if self._graph is None:
+            self._graph = self._build_graph(self.shape)
         return self._graph
 
     def state_index(self, cell: Cell) -> int:
@@ -277,7 +277,7 @@ class Gridworld:
             InvalidTypeError: When ``cell`` is not a pair of integers.
             InvalidArgumentError: When ``cell`` is outside the grid.
         """
-        row, col = _as_cell(cell, "cell", self.shape)
+        row, col = as_cell(cell, "cell", self.shape)
         return row * self.shape[1] + col
 
     def cell(self, index: int) -> Cell:
@@ -287,7 +287,7 @@ class Gridworld:
             InvalidTypeError: When ``index`` is not an integer.
             InvalidArgumentError: When ``index`` is outside ``0 .. H·W − 1``.
         """
-        i = _as_int(index, "index")
+        i = as_int(index, "index")
         if not 0 <= i < self.n_states:
             raise InvalidArgumentError(
                 f"index must be a state index in 0..{self.n_states - 1}, got {i}"
@@ -310,7 +310,7 @@ class Gridworld:
             n_cols = self.shape[1]
             index = {name: a for a, name in enumerate(ACTION_NAMES)}
             table = np.full((self.n_states, len(ACTIONS)), -1, dtype=np.intp)
-            for (r, c), (tr, tc), names in self._graph.edges(data="actions"):
+            for (r, c), (tr, tc), names in self.graph.edges(data="actions"):
                 s = r * n_cols + c
                 for name in names:
                     a = index[name]
@@ -335,7 +335,7 @@ class Gridworld:
             InvalidArgumentError: For a cell outside the grid or an unknown action.
             InvalidTypeError: For a cell or action of the wrong type.
         """
-        a = _action_index(action)
+        a = action_index(action)
         return self.cell(int(self.successor_table()[self.state_index(cell), a]))
 
     def __repr__(self) -> str:
@@ -346,13 +346,36 @@ class Gridworld:
         )
 
 
-def _action_index(action: object) -> int:
+def action_index(action: object) -> int:
     """Return the index of an action given as an index ``0..7`` or a name such as ``"NE"``."""
     if isinstance(action, str):
         if action not in ACTION_NAMES:
             raise InvalidArgumentError(f"action must be one of {ACTION_NAMES}, got {action!r}")
         return ACTION_NAMES.index(action)
-    a = _as_int(action, "action")
+    a = as_int(action, "action")
     if not 0 <= a < len(ACTIONS):
         raise InvalidArgumentError(f"action index must be in 0..{len(ACTIONS) - 1}, got {a}")
     return a
+
+
+def check_thetas(
+    theta: npt.ArrayLike, name: str, *, single: bool = False
+) -> npt.NDArray[np.float64]:
+    """Validate gridworld parameters: ``(3,)`` when ``single`` else ``(M, 3)``; returns ``(M, 3)``.
+
+    Raises:
+        InvalidTypeError: For non-numeric parameters.
+        InvalidArgumentError: For the wrong shape or non-finite values.
+    """
+    try:
+        arr = np.asarray(theta, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidTypeError(f"{name} must be an array of real numbers, got {theta!r}") from None
+    want = "(3,)" if single else "(M, 3)"
+    if (single and arr.shape != (3,)) or (not single and (arr.ndim != 2 or arr.shape[1] != 3)):
+        raise InvalidArgumentError(
+            f"{name} must have shape {want} (w_lava, w_goal, w_alive), got shape {arr.shape}"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise InvalidArgumentError(f"{name} must be finite; it holds NaN or infinite values")
+    return arr.reshape(-1, 3)

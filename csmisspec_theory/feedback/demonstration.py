@@ -1,4 +1,7 @@
-r"""Evaluation of choice-set tuples ``⟨C_R, C_H⟩`` in a gridworld: SPEC §2.5, paper Section 4.3.
+r"""Demonstrations, the paper's feedback type: evaluate tuples of trajectory sets (SPEC §2.5, §6.2).
+
+The choice is a trajectory and its grounding is the identity, so the value matrix of a master
+set of trajectories is ``U = Φ θᵀ`` with ``Φ`` their feature counts (:func:`demonstration_problem`).
 
 For a tuple of trajectory sets, the optimal human picks ``c_H`` (true reward ``θ*·φ(ξ)``), the
 robot infers ``B_H = B(· | c_H, C_H)`` and ``B_R = B(· | c_H, C_R)``, plans with each belief's
@@ -7,9 +10,10 @@ mean parameters and is scored by the true reward:
 * entropy change ``ΔH = H(B_H) − H(B_R)``;
 * regret ``θ*·φ(ξ*(θ̄_H)) − θ*·φ(ξ*(θ̄_R))``.
 
-:func:`evaluate_pairs` evaluates many tuples over one master set in one call: one batched
-posterior for all the beliefs and one batched DP for all the distinct mean parameters.
-:func:`evaluate_pair` is a batch of one, so the two agree exactly.
+:func:`evaluate_masks` and :func:`evaluate_pairs` evaluate many tuples over one master set in one
+call of the pipeline (:func:`~csmisspec_theory.core.pipeline.evaluate`): one batched posterior
+for all the beliefs and one batched DP for all the distinct mean parameters.
+:func:`evaluate_pair` is a batch of one over the union of its two sets.
 """
 
 from __future__ import annotations
@@ -22,21 +26,20 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.choices import Classification, MaskClassification, classify, classify_masks
-from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
-from csmisspec_theory.gridworld.planning import Trajectory, _thetas, optimal_trajectories
-from csmisspec_theory.gridworld.world import Gridworld
-from csmisspec_theory.inference import (
-    Belief,
-    Prior,
-    linear_rewards,
-    posterior_batch,
-)
+from csmisspec_theory.core.choices import classify
+from csmisspec_theory.core.inference import Prior, linear_rewards
+from csmisspec_theory.core.pipeline import ChoiceProblem, EvaluationBatch, PairEvaluation, evaluate
+from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
+from csmisspec_theory.models import BoltzmannRobot, OptimalHuman
+from csmisspec_theory.validation import TIE_TOL
+from csmisspec_theory.worlds.gridworld.planning import Trajectory, planner_for
+from csmisspec_theory.worlds.gridworld.world import Gridworld, check_thetas
 
 __all__ = [
+    "DEMONSTRATION",
     "EVALUATION_TOL",
-    "EvaluationBatch",
-    "PairEvaluation",
+    "demonstration_problem",
     "evaluate_masks",
     "evaluate_pair",
     "evaluate_pairs",
@@ -45,51 +48,8 @@ __all__ = [
 FloatArray = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
 
-EVALUATION_TOL = 1e-9
+EVALUATION_TOL = TIE_TOL
 """Tolerance of the classification in pair evaluation (feature counts are float sums)."""
-
-
-@dataclass(frozen=True, eq=False)
-class PairEvaluation:
-    r"""The evaluation of one tuple ``⟨C_R, C_H⟩`` (SPEC §2.5).
-
-    Attributes:
-        entropy_change: ``ΔH = H(B_H) − H(B_R)`` in nats; positive means overconfidence.
-        regret: ``θ*·φ(plan_h) − θ*·φ(plan_r)``; can be negative.
-        classification: The class of the tuple (never DETECTABLE), computed with the true
-            reward and ``tol = 1e-9``; its ``human_choice`` is ``c_H``.
-        belief_h: ``B_H = B(· | c_H, C_H)``.
-        belief_r: ``B_R = B(· | c_H, C_R)``.
-        human_choice: ``c_H``, the optimal human's choice.
-        human_choice_index: The row of ``c_H`` in the master list of :func:`evaluate_pairs`
-            (for :func:`evaluate_pair`: its position in ``robot``).
-        mean_h: ``θ̄_H``, the mean of ``B_H``, shape ``(3,)``.
-        mean_r: ``θ̄_R``, shape ``(3,)``.
-        plan_h: ``ξ*(θ̄_H)``, the optimal trajectory for ``θ̄_H``.
-        plan_r: ``ξ*(θ̄_R)``.
-        return_h: ``θ*·φ(plan_h)``.
-        return_r: ``θ*·φ(plan_r)``.
-    """
-
-    entropy_change: float
-    regret: float
-    classification: Classification[Trajectory]
-    belief_h: Belief
-    belief_r: Belief
-    human_choice: Trajectory
-    human_choice_index: int
-    mean_h: FloatArray
-    mean_r: FloatArray
-    plan_h: Trajectory
-    plan_r: Trajectory
-    return_h: float
-    return_r: float
-
-    def __repr__(self) -> str:
-        return (
-            f"PairEvaluation(class={self.classification.code}, "
-            f"entropy_change={self.entropy_change:.6g}, regret={self.regret:.6g})"
-        )
 
 
 def _rows(spec: object, n: int, where: str) -> IntArray:
@@ -138,7 +98,7 @@ def _check_common(
         raise InvalidArgumentError(
             f"prior parameters must have dimension 3 (w_lava, w_goal, w_alive), got {prior.dim}"
         )
-    return world, _thetas(theta_star, "theta_star", single=True)[0], prior
+    return world, check_thetas(theta_star, "theta_star", single=True)[0], prior
 
 
 def evaluate_pairs(
@@ -182,8 +142,8 @@ def evaluate_pairs(
 
     Examples:
         >>> import numpy as np
-        >>> from csmisspec_theory.inference import circle_prior, default_theta_star
-        >>> from csmisspec_theory.gridworld import Gridworld, master_choice_set
+        >>> from csmisspec_theory.worlds.gridworld import circle_prior, default_theta_star
+        >>> from csmisspec_theory.worlds.gridworld import Gridworld, master_choice_set
         >>> world = Gridworld(np.array([[0, .5, 0], [0, 1, 0], [0, 0, 0]]), horizon=4)
         >>> prior = circle_prior(36)
         >>> master, ts = master_choice_set(world, prior), default_theta_star(36)
@@ -219,9 +179,8 @@ def evaluate_pairs(
     for p in range(count):
         robot[p, robot_rows[p]] = True
         human[p, human_rows[p]] = True
-    features = np.stack([traj.features for traj in items])
-    batch = _evaluate(w, features, robot, human, t_star, pr, beta, chunk_size, keep_probs=True)
-    return batch.objects(items)
+    problem = demonstration_problem(w, items, pr, t_star, chunk_size=chunk_size)
+    return _evaluate(problem, robot, human, beta, keep_probs=True).objects(items)
 
 
 def _master_items(master: Sequence[Trajectory]) -> list[Trajectory]:
@@ -232,92 +191,6 @@ def _master_items(master: Sequence[Trajectory]) -> list[Trajectory]:
         if not isinstance(traj, Trajectory):
             raise InvalidTypeError(f"master[{i}] must be a Trajectory, got {type(traj).__name__}")
     return items
-
-
-@dataclass(frozen=True, eq=False)
-class EvaluationBatch:
-    r"""The evaluation of many tuples of one master set, as aligned arrays (one row a tuple).
-
-    Built by :func:`evaluate_masks`; :func:`evaluate_pairs` wraps the same numbers into one
-    :class:`PairEvaluation` per tuple.
-
-    Attributes:
-        classification: Codes, relations, optima, best elements and human choices.
-        robot: ``C_R`` membership masks, shape ``(P, n)``.
-        human: ``C_H`` membership masks, shape ``(P, n)``.
-        entropy_h: ``H(B_H)`` in nats, ``(P,)``.
-        entropy_r: ``H(B_R)``, ``(P,)``.
-        entropy_change: ``ΔH = H(B_H) − H(B_R)``, ``(P,)``.
-        mean_h: ``θ̄_H``, ``(P, 3)``.
-        mean_r: ``θ̄_R``, ``(P, 3)``.
-        return_h: ``θ*·φ(ξ*(θ̄_H))``, ``(P,)``.
-        return_r: ``θ*·φ(ξ*(θ̄_R))``, ``(P,)``.
-        regret: ``return_h − return_r``, ``(P,)``.
-        plans: The distinct optimal trajectories of the mean parameters.
-        plan_h: Index into ``plans`` of ``ξ*(θ̄_H)``, ``(P,)``.
-        plan_r: Index into ``plans`` of ``ξ*(θ̄_R)``, ``(P,)``.
-        probs_h: ``B_H``, ``(P, K)`` (``(0, K)`` when not kept).
-        probs_r: ``B_R``, ``(P, K)`` (likewise).
-        thetas: The prior's grid, ``(K, 3)``.
-    """
-
-    classification: MaskClassification
-    robot: npt.NDArray[np.bool_]
-    human: npt.NDArray[np.bool_]
-    entropy_h: FloatArray
-    entropy_r: FloatArray
-    entropy_change: FloatArray
-    mean_h: FloatArray
-    mean_r: FloatArray
-    return_h: FloatArray
-    return_r: FloatArray
-    regret: FloatArray
-    plans: list[Trajectory]
-    plan_h: IntArray
-    plan_r: IntArray
-    probs_h: FloatArray
-    probs_r: FloatArray
-    thetas: FloatArray
-
-    def __len__(self) -> int:
-        return int(self.regret.shape[0])
-
-    @property
-    def codes(self) -> npt.NDArray[np.str_]:
-        """Class names, ``(P,)``."""
-        return self.classification.codes
-
-    @property
-    def human_choice(self) -> IntArray:
-        """Master index of each tuple's human choice ``c_H``, ``(P,)``."""
-        return self.classification.human_choice
-
-    def objects(self, master: Sequence[Trajectory]) -> list[PairEvaluation]:
-        """One :class:`PairEvaluation` per tuple (needs the kept beliefs)."""
-        if self.probs_h.shape[0] != len(self):
-            raise InvalidArgumentError("the beliefs were not kept (keep_probs=False)")
-        out = []
-        for p in range(len(self)):
-            cls = self.classification.classification(p, master)
-            ret_h, ret_r = float(self.return_h[p]), float(self.return_r[p])
-            out.append(
-                PairEvaluation(
-                    entropy_change=float(self.entropy_change[p]),
-                    regret=ret_h - ret_r,
-                    classification=cls,
-                    belief_h=Belief._trusted(self.probs_h[p], self.thetas),
-                    belief_r=Belief._trusted(self.probs_r[p], self.thetas),
-                    human_choice=cls.human_choice,
-                    human_choice_index=int(self.classification.human_choice[p]),
-                    mean_h=self.mean_h[p],
-                    mean_r=self.mean_r[p],
-                    plan_h=self.plans[int(self.plan_h[p])],
-                    plan_r=self.plans[int(self.plan_r[p])],
-                    return_h=ret_h,
-                    return_r=ret_r,
-                )
-            )
-        return out
 
 
 def evaluate_masks(
@@ -335,8 +208,8 @@ def evaluate_masks(
     r"""Evaluate tuples given as membership masks over a master set, as aligned arrays.
 
     The fast path behind :func:`evaluate_pairs` and the experiments: one vectorised
-    classification (:func:`~csmisspec_theory.choices.classify_masks`, ``tol = 1e-9``), one
-    :func:`~csmisspec_theory.inference.posterior_batch` over the distinct (set, chosen)
+    classification (:func:`~csmisspec_theory.core.choices.classify_masks`, ``tol = 1e-9``), one
+    :func:`~csmisspec_theory.core.inference.posterior_batch` over the distinct (set, chosen)
     cases, and one batched DP over the distinct mean parameters. Sets are in master order.
 
     Args:
@@ -360,14 +233,14 @@ def evaluate_masks(
 
     Examples:
         >>> import numpy as np
-        >>> from csmisspec_theory.inference import circle_prior, default_theta_star
-        >>> from csmisspec_theory.gridworld import Gridworld, master_choice_set
+        >>> from csmisspec_theory.worlds.gridworld import circle_prior, default_theta_star
+        >>> from csmisspec_theory.worlds.gridworld import Gridworld, master_choice_set
         >>> world = Gridworld(np.array([[0, .5, 0], [0, 1, 0], [0, 0, 0]]), horizon=4)
         >>> prior, ts = circle_prior(36), default_theta_star(36)
         >>> master = master_choice_set(world, prior)
         >>> everything = np.ones((1, len(master)), dtype=bool)
         >>> batch = evaluate_masks(world, master, everything, everything, ts, prior)
-        >>> str(batch.codes[0]), float(batch.regret[0])
+        >>> str(batch.classification.classes()[0]), float(batch.regret[0])
         ('EXACT', 0.0)
     """
     w, t_star, pr = _check_common(world, theta_star, prior)
@@ -381,79 +254,58 @@ def evaluate_masks(
         raise InvalidArgumentError(
             f"robot and human masks must both have shape (P, {n}); got {r.shape} and {h.shape}"
         )
+    problem = demonstration_problem(w, items, pr, t_star, chunk_size=chunk_size)
+    return _evaluate(problem, r, h, beta, keep_probs=keep_probs)
+
+
+def demonstration_problem(
+    world: Gridworld,
+    master: Sequence[Trajectory],
+    prior: Prior,
+    theta_star: npt.ArrayLike,
+    *,
+    chunk_size: int | None = None,
+) -> ChoiceProblem:
+    """The pipeline's problem for demonstrations: a master list of trajectories of ``world``.
+
+    The grounding is the identity, so ``U = Φ θᵀ`` over the prior's grid, the true values are
+    ``θ*·φ``, and the planner is the world's exact DP.
+
+    Args:
+        world: The gridworld.
+        master: The master list of trajectories (usually its master choice set).
+        prior: The prior (dimension 3).
+        theta_star: The true parameters ``(3,)``.
+        chunk_size: Passed to the planner; never changes a result.
+
+    Returns:
+        The :class:`~csmisspec_theory.core.pipeline.ChoiceProblem`.
+    """
+    w, t_star, pr = _check_common(world, theta_star, prior)
+    items = _master_items(master)
     features = np.stack([traj.features for traj in items])
-    return _evaluate(w, features, r, h, t_star, pr, beta, chunk_size, keep_probs=keep_probs)
+    return ChoiceProblem.linear(
+        features, pr, t_star, planner_for(w, chunk_size=chunk_size), elements=items
+    )
 
 
 def _evaluate(
-    world: Gridworld,
-    features: FloatArray,
+    problem: ChoiceProblem,
     robot: npt.NDArray[np.bool_],
     human: npt.NDArray[np.bool_],
-    theta_star: FloatArray,
-    prior: Prior,
     beta: float,
-    chunk_size: int | None,
     *,
     keep_probs: bool,
-    classification: MaskClassification | None = None,
-    chosen_h: IntArray | None = None,
 ) -> EvaluationBatch:
-    """The shared computation; ``chosen_h`` overrides the human set's chosen row."""
-    values = linear_rewards(theta_star[None, :], features)[0]
-    cls = (
-        classify_masks(values, robot, human, tol=EVALUATION_TOL)
-        if classification is None
-        else classification
-    )
-    bad = np.flatnonzero(cls.codes == "DETECTABLE")
-    if bad.size:
-        raise UndefinedMeasureError(
-            f"pairs[{int(bad[0])}] is DETECTABLE: the human's choice is not in the robot's set, "
-            "so the robot's belief B_R is undefined and so are entropy change and regret"
-        )
-    count, n = robot.shape
-    members = np.concatenate([human, robot])
-    chosen_human = cls.human_choice if chosen_h is None else chosen_h
-    chosen = np.concatenate([chosen_human, cls.human_choice])
-    # Identical (set, chosen) cases are computed once: rows of a posterior batch do not depend
-    # on the other rows, so this changes the cost, never a bit of the result.
-    cases = np.concatenate([members, chosen[:, None] == np.arange(n)[None, :]], axis=1)
-    _, first, case_of = np.unique(cases, axis=0, return_index=True, return_inverse=True)
-    case_of = case_of.reshape(-1)
-    unique = posterior_batch(features, members[first], chosen[first], prior, beta)
-    entropies = unique.entropies()[case_of]
-    means = unique.means()[case_of]
-    distinct, inverse = np.unique(means, axis=0, return_inverse=True)
-    inverse = inverse.reshape(-1)
-    plans = optimal_trajectories(world, distinct, chunk_size=chunk_size)
-    plan_features = np.stack([plan.features for plan in plans])
-    returns = linear_rewards(theta_star[None, :], plan_features)[0]
-    ret = returns[inverse]
-    if keep_probs:
-        probs = unique.probs[case_of]
-        probs.setflags(write=False)
-        probs_h, probs_r = probs[:count], probs[count:]
-    else:
-        probs_h = probs_r = np.zeros((0, prior.k))
-    return EvaluationBatch(
-        classification=cls,
-        robot=robot,
-        human=human,
-        entropy_h=entropies[:count],
-        entropy_r=entropies[count:],
-        entropy_change=entropies[:count] - entropies[count:],
-        mean_h=means[:count],
-        mean_r=means[count:],
-        return_h=ret[:count],
-        return_r=ret[count:],
-        regret=ret[:count] - ret[count:],
-        plans=plans,
-        plan_h=inverse[:count].astype(np.intp),
-        plan_r=inverse[count:].astype(np.intp),
-        probs_h=probs_h,
-        probs_r=probs_r,
-        thetas=prior.thetas,
+    """The paper's setting: an optimal human, a Boltzmann robot with ``beta``, ``tol = 1e-9``."""
+    return evaluate(
+        problem,
+        robot,
+        human,
+        human_model=OptimalHuman(EVALUATION_TOL),
+        robot_model=BoltzmannRobot(beta),
+        tol=EVALUATION_TOL,
+        keep_probs=keep_probs,
     )
 
 
@@ -467,9 +319,12 @@ def evaluate_pair(
 ) -> PairEvaluation:
     r"""Evaluate one tuple ``⟨C_R, C_H⟩`` of trajectory sets (SPEC §2.5).
 
-    The sets are used in the order given (it breaks ties). This is literally
-    :func:`evaluate_pairs` on the master list ``robot + human`` with the pair
-    ``(range(len(robot)), range(len(robot), len(robot) + len(human)))``.
+    The sets are used in the order given (it breaks ties: the human's choice is
+    :func:`~csmisspec_theory.core.choices.classify`'s). The tuple goes through the same
+    pipeline as :func:`evaluate_pairs`, over a master list that holds ``C_R ∪ C_H`` once, in an
+    order that keeps each set's own order whenever the shared trajectories come in the same
+    order in both (otherwise the robot's order first). So for sets listed in master order it
+    equals :func:`evaluate_pairs` on those index sets, to the last bit.
 
     Args:
         world: The gridworld.
@@ -490,8 +345,8 @@ def evaluate_pair(
 
     Examples:
         >>> import numpy as np
-        >>> from csmisspec_theory.inference import circle_prior, default_theta_star
-        >>> from csmisspec_theory.gridworld import Gridworld, master_choice_set
+        >>> from csmisspec_theory.worlds.gridworld import circle_prior, default_theta_star
+        >>> from csmisspec_theory.worlds.gridworld import Gridworld, master_choice_set
         >>> world = Gridworld(np.array([[0, .5, 0], [0, 1, 0], [0, 0, 0]]), horizon=4)
         >>> prior = circle_prior(36)
         >>> m, ts = master_choice_set(world, prior), default_theta_star(36)
@@ -514,43 +369,80 @@ def evaluate_pair(
                 raise InvalidTypeError(
                     f"{name}[{i}] must be a Trajectory, got {type(traj).__name__}"
                 )
-    # The master list is robot + human (a shared trajectory appears twice: once per set), and
-    # the sets keep the order given; the classification is the object classifier's.
-    items = r + h
-    features = np.stack([traj.features for traj in items])
-    values = linear_rewards(t_star[None, :], features)[0]
-    reward = {traj: float(v) for traj, v in zip(items, values.tolist(), strict=True)}
-    result = classify(r, h, reward, tol=EVALUATION_TOL)
-    if result.detectable:
-        raise UndefinedMeasureError(
-            "the tuple is DETECTABLE: the human's choice is not in the robot's set, so the "
-            "robot's belief B_R is undefined and so are entropy change and regret"
-        )
-    chosen_r = r.index(result.human_choice)
-    chosen_h = len(r) + h.index(result.human_choice)
-    cls = MaskClassification(
-        codes=np.array([str(result.code)]),
-        human_choice=np.array([chosen_r], dtype=np.intp),
-        relation=np.array([str(result.relation)]),
-        optimum=np.array([str(result.optimum)]),
-        best=np.array([items.index(result.best)], dtype=np.intp),
-        v_star=np.array([result.v_star]),
-    )
-    robot_mask = np.zeros((1, len(items)), dtype=bool)
-    human_mask = np.zeros((1, len(items)), dtype=bool)
-    robot_mask[0, : len(r)] = True
-    human_mask[0, len(r) :] = True
-    batch = _evaluate(
-        w,
-        features,
+    # The master list is the union in an order that keeps each set's own order (so each
+    # posterior sums in the order given); the human's choice is the object classifier's,
+    # passed to the pipeline as is.
+    r_set = set(r)
+    for name, items in (("robot", r), ("human", h)):
+        if len(set(items)) != len(items):
+            raise InvalidArgumentError(f"{name} holds a trajectory more than once")
+    union = _merged(r, h)
+    values = linear_rewards(t_star[None, :], np.stack([t.features for t in union]))[0]
+    reward = {traj: float(v) for traj, v in zip(union, values.tolist(), strict=True)}
+    c_h = classify(r, h, reward, tol=EVALUATION_TOL).human_choice
+    robot_mask = np.array([[t in r_set for t in union]])
+    human_set = set(h)
+    human_mask = np.array([[t in human_set for t in union]])
+    problem = demonstration_problem(w, union, pr, t_star)
+    batch = evaluate(
+        problem,
         robot_mask,
         human_mask,
-        t_star,
-        pr,
-        beta,
-        None,
-        keep_probs=True,
-        classification=cls,
-        chosen_h=np.array([chosen_h], dtype=np.intp),
+        human_model=_Fixed(union.index(c_h)),
+        robot_model=BoltzmannRobot(beta),
+        tol=EVALUATION_TOL,
     )
-    return batch.objects(items)[0]
+    return batch.objects(union)[0]
+
+
+def _merged(robot: list[Trajectory], human: list[Trajectory]) -> list[Trajectory]:
+    """``C_R ∪ C_H`` in an order that restricts to the order of each set.
+
+    Possible when the shared elements appear in the same relative order in both; otherwise the
+    robot's order comes first and the human's other elements follow.
+    """
+    r_set, h_set = set(robot), set(human)
+    out: list[Trajectory] = []
+    i = j = 0
+    while i < len(robot) and j < len(human):
+        if robot[i] == human[j]:
+            out.append(robot[i])
+            i, j = i + 1, j + 1
+        elif robot[i] not in h_set:
+            out.append(robot[i])
+            i += 1
+        elif human[j] not in r_set:
+            out.append(human[j])
+            j += 1
+        else:  # the shared elements come in different orders: no common order exists
+            return robot + [t for t in human if t not in r_set]
+    return out + robot[i:] + human[j:]
+
+
+@dataclass(frozen=True)
+class _Fixed:
+    """A human model that makes a given choice (the object classifier's, for one tuple)."""
+
+    index: int
+
+    def choose(
+        self,
+        values: npt.NDArray[np.float64],
+        robot: npt.NDArray[np.bool_],
+        human: npt.NDArray[np.bool_],
+    ) -> IntArray:
+        return np.full(robot.shape[0], self.index, dtype=np.intp)
+
+
+DEMONSTRATION = register_feedback(
+    FeedbackType(
+        name="demonstration",
+        choice_set="trajectories the human could have demonstrated (the master set: every "
+        "trajectory optimal for some prior parameter)",
+        grounding="the identity: a trajectory's value is θ·φ(ξ)",
+        misspecification="the robot assumes the human could have demonstrated trajectories "
+        "the human did not consider, or misses ones the human did (classes A1–B3)",
+        module=__name__,
+    )
+)
+"""The paper's feedback type, registered in :data:`~csmisspec_theory.feedback.FEEDBACK_TYPES`."""

@@ -32,9 +32,9 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory._validate import is_real
-from csmisspec_theory.choices import MisspecificationClass
+from csmisspec_theory.core.choices import MisspecificationClass
 from csmisspec_theory.errors import ImpossibleRequestError, InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.validation import is_real
 
 __all__ = [
     "IndexPair",

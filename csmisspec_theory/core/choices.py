@@ -12,6 +12,7 @@ relation between the sets, and returns the paper's class code.
 from __future__ import annotations
 
 import enum
+import itertools
 import math
 from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -21,10 +22,13 @@ from typing import Any, Generic, TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory._validate import is_real
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, MissingRewardError
+from csmisspec_theory.validation import check_tol
 
 __all__ = [
+    "CLASS_CODES",
+    "LOCATIONS",
+    "RELATIONS",
     "Classification",
     "Location",
     "MaskClassification",
@@ -36,6 +40,7 @@ __all__ = [
     "classify_masks",
     "optimal_choice",
     "relation",
+    "tie_classes",
 ]
 
 T = TypeVar("T", bound=Hashable)
@@ -44,7 +49,7 @@ Reward = Mapping[Any, float] | Callable[[Any], float]
 """A reward: a mapping from choices to real values, or a callable ``choice -> float``."""
 
 
-class MisspecificationClass(enum.Enum):
+class MisspecificationClass(enum.StrEnum):
     r"""The class code of a tuple ``⟨C_R, C_H⟩`` (paper, Table 1).
 
     ``A1``, ``A2``, ``A3``, ``B2``, ``B3`` are the paper's classes: the letter says where the
@@ -55,7 +60,9 @@ class MisspecificationClass(enum.Enum):
     sub-optimal explicit human choice with the optimum only in ``C_H \ C_R`` (no cell of
     Table 1).
 
-    ``str(m)`` is the code, e.g. ``"A1"``.
+    ``str(m)`` is the code, e.g. ``"A1"``, and a member equals its code as a string
+    (``MisspecificationClass.B2 == "B2"``). In arrays (:class:`MaskClassification`) a class is
+    stored as its :attr:`int_code`, its position in :data:`CLASS_CODES`.
     """
 
     A1 = "A1"
@@ -67,13 +74,15 @@ class MisspecificationClass(enum.Enum):
     DETECTABLE = "DETECTABLE"
     UNCLASSIFIED = "UNCLASSIFIED"
 
-    def __str__(self) -> str:
-        return self.value
-
     @property
     def is_paper_class(self) -> bool:
         """Whether this is one of the paper's five classes A1, A2, A3, B2, B3."""
         return self in PAPER_CLASSES
+
+    @property
+    def int_code(self) -> int:
+        """The integer code of the class in arrays: its position in :data:`CLASS_CODES`."""
+        return CLASS_CODES.index(self)
 
 
 PAPER_CLASSES: tuple[MisspecificationClass, ...] = (
@@ -85,8 +94,11 @@ PAPER_CLASSES: tuple[MisspecificationClass, ...] = (
 )
 """The paper's five classes, in the paper's order."""
 
+CLASS_CODES: tuple[MisspecificationClass, ...] = tuple(MisspecificationClass)
+"""Every class in definition order; ``CLASS_CODES[i]`` is the class of integer code ``i``."""
 
-class Relation(enum.Enum):
+
+class Relation(enum.StrEnum):
     """How the robot's set ``C_R`` relates to the human's set ``C_H``.
 
     ``SUBSET`` is code digit 1 (``C_R ⊊ C_H``), ``SUPERSET`` digit 2 (``C_R ⊋ C_H``),
@@ -99,11 +111,8 @@ class Relation(enum.Enum):
     INTERSECTING = "INTERSECTING"
     DISJOINT = "DISJOINT"
 
-    def __str__(self) -> str:
-        return self.value
 
-
-class Location(enum.Enum):
+class Location(enum.StrEnum):
     """Where the optimum ``v*`` over ``C_R ∪ C_H`` is attained (checked in this order)."""
 
     BOTH = "BOTH"
@@ -113,8 +122,12 @@ class Location(enum.Enum):
     HUMAN_ONLY = "HUMAN_ONLY"
     """Attained only in ``C_H \\ C_R``."""
 
-    def __str__(self) -> str:
-        return self.value
+
+RELATIONS: tuple[Relation, ...] = tuple(Relation)
+"""Every relation in definition order; integer code ``i`` in arrays is ``RELATIONS[i]``."""
+
+LOCATIONS: tuple[Location, ...] = tuple(Location)
+"""Every location in definition order; integer code ``i`` in arrays is ``LOCATIONS[i]``."""
 
 
 _DIGIT = {Relation.SUBSET: "1", Relation.SUPERSET: "2", Relation.INTERSECTING: "3"}
@@ -258,13 +271,31 @@ def relation(robot: Iterable[T], human: Iterable[T]) -> Relation:
     return Relation.DISJOINT
 
 
-def _check_tol(tol: object) -> float:
-    if not is_real(tol):
-        raise InvalidTypeError(f"tol must be a real number, got {tol!r}")
-    t = float(tol)
-    if math.isnan(t) or t < 0:
-        raise InvalidArgumentError(f"tol must be a non-negative number, got {tol!r}")
-    return t
+def tie_classes(values: Sequence[float], tol: float = 0.0) -> list[int]:
+    """Group values into tie classes (SPEC §2.2): sort them; a gap above ``tol`` starts a class.
+
+    Args:
+        values: The values of ``C_R ∪ C_H``, in any order.
+        tol: The tie tolerance ``≥ 0``.
+
+    Returns:
+        The class of each value, in the order given: ``0`` is the highest class, ``1`` the next.
+        Grouping the whole union at once makes ties transitive (chained gaps within ``tol``
+        are one class) and the same for a tuple and its swap.
+
+    Examples:
+        >>> tie_classes([0.0, 6e-10, 1.2e-9, -1.0], tol=1e-9)
+        [0, 0, 0, 1]
+    """
+    t = check_tol(tol)
+    order = sorted(range(len(values)), key=lambda i: -values[i])
+    out = [0] * len(values)
+    level = 0
+    for prev, i in itertools.pairwise(order):
+        if values[prev] - values[i] > t:
+            level += 1
+        out[i] = level
+    return out
 
 
 def optimal_choice(
@@ -276,13 +307,14 @@ def optimal_choice(
 ) -> T:
     """The choice of an optimal human from ``human`` (SPEC §2.2).
 
-    A maximiser of ``reward`` over ``human`` (within ``tol`` of the maximum), preferring among
-    tied maximisers one that is also in ``prefer`` (the robot's set), then the first in the order
-    of ``human``.
+    A maximiser of ``reward`` over ``human``: an element of the highest tie class present in
+    ``human``, the tie classes formed over ``human ∪ prefer`` (:func:`tie_classes`). Among tied
+    maximisers it prefers one that is also in ``prefer`` (the robot's set), then the first in the
+    order of ``human``.
 
     Args:
         human: The human's choice set, in order.
-        reward: The true reward, a mapping or a callable.
+        reward: The true reward, a mapping or a callable (evaluated on ``human`` and ``prefer``).
         prefer: Choices to prefer among tied maximisers (usually ``C_R``).
         tol: Absolute tolerance for ties, ``≥ 0``.
 
@@ -298,14 +330,19 @@ def optimal_choice(
         'z'
     """
     h = as_choice_set(human, "human")
-    t = _check_tol(tol)
-    values = _reward_values(reward, h)
+    t = check_tol(tol)
+    h_set = set(h)
+    extra = [c for c in dict.fromkeys(prefer) if c not in h_set]
+    values = _reward_values(reward, [*h, *extra])
     return _optimal_choice(h, values, set(prefer), t)
 
 
 def _optimal_choice(h: Sequence[T], values: Mapping[T, float], prefer: set[T], tol: float) -> T:
-    top = max(values[c] for c in h)
-    maximisers = [c for c in h if values[c] >= top - tol]
+    """The optimal human's choice; ``values`` holds every element of ``C_R ∪ C_H``."""
+    union = list(values)
+    level = dict(zip(union, tie_classes([values[c] for c in union], tol), strict=True))
+    top = min(level[c] for c in h)
+    maximisers = [c for c in h if level[c] == top]
     for c in maximisers:
         if c in prefer:
             return c
@@ -330,7 +367,8 @@ def classify(
             real, or a callable.
         human_choice: The human's choice ``c_H``; it must be in ``C_H``. When ``None`` the human
             is optimal (see :func:`optimal_choice`, preferring choices in ``C_R``).
-        tol: Absolute tolerance ``≥ 0``: ``x`` attains ``v*`` when ``v(x) ≥ v* − tol``.
+        tol: Absolute tolerance ``≥ 0`` of the tie classes over ``C_R ∪ C_H``
+            (:func:`tie_classes`): ``x`` attains ``v*`` when it is in the highest class.
 
     Returns:
         The :class:`Classification`, with the code, the relation, where the optimum lies, one
@@ -360,7 +398,7 @@ def classify(
     """
     r = as_choice_set(robot, "robot")
     h = as_choice_set(human, "human")
-    t = _check_tol(tol)
+    t = check_tol(tol)
     r_set, h_set = set(r), set(h)
     union = list(r) + [c for c in h if c not in r_set]
     values = _reward_values(reward, union)
@@ -382,103 +420,167 @@ def classify(
 
     rel = relation(r, h)
     v_star = max(values.values())
-
-    def attains(c: T) -> bool:
-        return values[c] >= v_star - t
-
+    level = dict(zip(union, tie_classes([values[c] for c in union], t), strict=True))
     regions: tuple[tuple[Location, list[T]], ...] = (
         (Location.BOTH, [c for c in union if c in r_set and c in h_set]),
         (Location.ROBOT_ONLY, [c for c in union if c in r_set and c not in h_set]),
         (Location.HUMAN_ONLY, [c for c in union if c not in r_set]),
     )
-    # v* is attained somewhere in the union, so some region has an attaining element.
-    optimum, best = next((where, c) for where, region in regions for c in region if attains(c))
-
-    if c_h not in r_set:
-        code = MisspecificationClass.DETECTABLE
-    elif rel is Relation.EQUAL:
-        code = MisspecificationClass.EXACT
-    elif optimum is Location.HUMAN_ONLY:
-        code = MisspecificationClass.UNCLASSIFIED
-    else:
-        # c_H ∈ C_R ∩ C_H, so the sets intersect and the relation has a digit.
-        letter = "A" if optimum is Location.BOTH else "B"
-        assert not (letter == "B" and rel is Relation.SUBSET), "B1 cannot occur"
-        code = MisspecificationClass(letter + _DIGIT[rel])
+    # The highest tie class is non-empty, so some region has an element that attains v*.
+    optimum, best = next((where, c) for where, region in regions for c in region if level[c] == 0)
     return Classification(
-        code=code, relation=rel, optimum=optimum, best=best, human_choice=c_h, v_star=v_star
+        code=_code(c_h in r_set, rel, optimum),
+        relation=rel,
+        optimum=optimum,
+        best=best,
+        human_choice=c_h,
+        v_star=v_star,
     )
+
+
+def _code(inside: bool, rel: Relation, optimum: Location) -> MisspecificationClass:
+    """The class code from its three ingredients (SPEC §2.2)."""
+    if not inside:
+        return MisspecificationClass.DETECTABLE
+    if rel is Relation.EQUAL:
+        return MisspecificationClass.EXACT
+    if optimum is Location.HUMAN_ONLY:
+        return MisspecificationClass.UNCLASSIFIED
+    # c_H ∈ C_R ∩ C_H, so the sets intersect and the relation has a digit.
+    letter = "A" if optimum is Location.BOTH else "B"
+    assert not (letter == "B" and rel is Relation.SUBSET), "B1 cannot occur"
+    return MisspecificationClass(letter + _DIGIT[rel])
+
+
+IntArray = npt.NDArray[np.intp]
+CodeArray = npt.NDArray[np.int8]
+
+# _CODE_TABLE[inside, relation, optimum]: the integer class code, from the one definition.
+_CODE_TABLE = np.array(
+    [
+        [
+            [
+                _code(bool(inside), rel, opt).int_code
+                if not (bool(inside) and rel is Relation.SUBSET and opt is Location.ROBOT_ONLY)
+                and not (bool(inside) and rel is Relation.DISJOINT)
+                else -1
+                for opt in Location
+            ]
+            for rel in Relation
+        ]
+        for inside in (0, 1)
+    ],
+    dtype=np.int8,
+)
 
 
 @dataclass(frozen=True, eq=False)
 class MaskClassification:
     """The classification of many tuples over one master set, from :func:`classify_masks`.
 
-    Every array has one entry per tuple ``p``; indices are rows of the master set.
+    Every array has one entry per tuple ``p``; indices are rows of the master set. Codes,
+    relations and locations are integer codes into :data:`CLASS_CODES`, :data:`RELATIONS` and
+    :data:`LOCATIONS` (compare with :meth:`where`, never with strings).
 
     Attributes:
-        codes: Class names, shape ``(P,)`` (``"A1"`` … ``"DETECTABLE"``, ``"UNCLASSIFIED"``).
-        human_choice: Index of the optimal human's choice ``c_H``.
-        relation: Relation names (``"EQUAL"``, ``"SUBSET"``, …).
-        optimum: Location names (``"BOTH"``, ``"ROBOT_ONLY"``, ``"HUMAN_ONLY"``).
+        code: Integer class codes, shape ``(P,)`` (``CLASS_CODES[code[p]]`` is the class).
+        human_choice: Index of the human's choice ``c_H``.
+        relation: Integer relation codes (``RELATIONS[relation[p]]``).
+        optimum: Integer location codes (``LOCATIONS[optimum[p]]``).
         best: Index of the optimal element ``.best`` of :func:`classify`.
         v_star: The optimal value over ``C_R ∪ C_H``.
     """
 
-    codes: npt.NDArray[np.str_]
-    human_choice: npt.NDArray[np.intp]
-    relation: npt.NDArray[np.str_]
-    optimum: npt.NDArray[np.str_]
-    best: npt.NDArray[np.intp]
+    code: CodeArray
+    human_choice: IntArray
+    relation: CodeArray
+    optimum: CodeArray
+    best: IntArray
     v_star: npt.NDArray[np.float64]
 
     def __len__(self) -> int:
-        return int(self.codes.shape[0])
+        return int(self.code.shape[0])
+
+    def where(self, cls: MisspecificationClass | str) -> npt.NDArray[np.bool_]:
+        """Boolean mask of the tuples of class ``cls``, shape ``(P,)``."""
+        mask: npt.NDArray[np.bool_] = self.code == MisspecificationClass(cls).int_code
+        return mask
+
+    def classes(self) -> list[MisspecificationClass]:
+        """The class of each tuple, as enum members."""
+        return [CLASS_CODES[int(c)] for c in self.code]
 
     def classification(self, p: int, choices: Sequence[T]) -> Classification[T]:
         """Tuple ``p`` as a :class:`Classification` over the master ``choices``."""
         return Classification(
-            code=MisspecificationClass(str(self.codes[p])),
-            relation=Relation(str(self.relation[p])),
-            optimum=Location(str(self.optimum[p])),
+            code=CLASS_CODES[int(self.code[p])],
+            relation=RELATIONS[int(self.relation[p])],
+            optimum=LOCATIONS[int(self.optimum[p])],
             best=choices[int(self.best[p])],
             human_choice=choices[int(self.human_choice[p])],
             v_star=float(self.v_star[p]),
         )
 
 
+def _mask_tie_classes(
+    v: npt.NDArray[np.float64], union: npt.NDArray[np.bool_], tol: float
+) -> IntArray:
+    """Tie classes of every row's union at once: ``(P, n)`` class of each member (0 = top).
+
+    Non-members get a class too (that of the member above them); callers mask them out.
+    """
+    order = np.argsort(-v, kind="stable")
+    vs = v[order]
+    us = union[:, order]
+    n = v.size
+    idx = np.where(us, np.arange(n), -1)
+    last = np.maximum.accumulate(idx, axis=1)  # last member at or before each position
+    prev = np.concatenate([np.full((us.shape[0], 1), -1), last[:, :-1]], axis=1)
+    gap = us & (prev >= 0) & (vs[np.maximum(prev, 0)] - vs[None, :] > tol)
+    level_sorted = np.cumsum(gap, axis=1)
+    level = np.empty_like(level_sorted)
+    level[:, order] = level_sorted
+    return level
+
+
 def classify_masks(
-    values: npt.ArrayLike, robot: npt.ArrayLike, human: npt.ArrayLike, *, tol: float = 0.0
+    values: npt.ArrayLike,
+    robot: npt.ArrayLike,
+    human: npt.ArrayLike,
+    *,
+    tol: float = 0.0,
+    human_choice: npt.ArrayLike | None = None,
 ) -> MaskClassification:
     """Classify many tuples at once, given as membership masks over a master set.
 
-    The vectorised equivalent of :func:`classify` with an optimal human and both sets listed in
-    master order (so "first in the order of ``C_H``" is "lowest index"): tuple ``p`` gets the
-    same code, relation, optimum, best element and human choice as
-    ``classify(C_R, C_H, values, tol=tol)`` with ``C_R``, ``C_H`` the rows of ``robot[p]`` and
-    ``human[p]`` in increasing order.
+    The vectorised equivalent of :func:`classify` with both sets listed in master order (so
+    "first in the order of ``C_H``" is "lowest index"): tuple ``p`` gets the same code, relation,
+    optimum, best element and human choice as ``classify(C_R, C_H, values, tol=tol)`` with
+    ``C_R``, ``C_H`` the rows of ``robot[p]`` and ``human[p]`` in increasing order.
 
     Args:
         values: True rewards of the master set, shape ``(n,)``, finite.
         robot: Masks of ``C_R``, shape ``(P, n)``, boolean, each row non-empty.
         human: Masks of ``C_H``, shape ``(P, n)``, likewise.
-        tol: Tie tolerance ``≥ 0``.
+        tol: Tie tolerance ``≥ 0`` (tie classes over each ``C_R ∪ C_H``).
+        human_choice: The human's choice of each tuple, master indices ``(P,)`` inside
+            ``C_H``; ``None`` for the optimal human of :func:`optimal_choice`.
 
     Returns:
         The :class:`MaskClassification`.
 
     Raises:
-        InvalidArgumentError: For mismatched shapes, an empty set, non-finite values or a bad
-            ``tol``.
+        InvalidArgumentError: For mismatched shapes, an empty set, non-finite values, a bad
+            ``tol`` or a human choice outside its ``C_H``.
 
     Examples:
         >>> r = [[True, False, True]]
         >>> h = [[True, True, False]]
         >>> out = classify_masks([1.0, 0.0, 2.0], r, h)
-        >>> str(out.codes[0]), int(out.human_choice[0]), int(out.best[0])
+        >>> str(out.classes()[0]), int(out.human_choice[0]), int(out.best[0])
         ('B3', 0, 2)
     """
-    t = _check_tol(tol)
+    t = check_tol(tol)
     try:
         v = np.asarray(values, dtype=np.float64)
     except (TypeError, ValueError):
@@ -497,21 +599,30 @@ def classify_masks(
         )
     if not (r.any(axis=1).all() and h.any(axis=1).all()):
         raise InvalidArgumentError("every robot and human set must be non-empty")
-    vv = np.broadcast_to(v, r.shape)
     rows = np.arange(r.shape[0])
-    max_h = np.where(h, vv, -np.inf).max(axis=1)
-    cand = h & (vv >= max_h[:, None] - t)
-    pref = cand & r
-    choice = np.where(pref.any(axis=1), pref.argmax(axis=1), cand.argmax(axis=1))
     union = r | h
-    v_star = np.where(union, vv, -np.inf).max(axis=1)
-    attains = union & (vv >= v_star[:, None] - t)
+    level = _mask_tie_classes(v, union, t)
+    if human_choice is None:
+        h_level = np.where(h, level, np.iinfo(level.dtype).max).min(axis=1)
+        cand = h & (level == h_level[:, None])
+        pref = cand & r
+        choice = np.where(pref.any(axis=1), pref.argmax(axis=1), cand.argmax(axis=1))
+    else:
+        choice = np.asarray(human_choice)
+        if choice.shape != (r.shape[0],) or not np.issubdtype(choice.dtype, np.integer):
+            raise InvalidArgumentError(
+                f"human_choice must be {r.shape[0]} integer master indices, got {choice!r}"
+            )
+        if np.any((choice < 0) | (choice >= v.size)) or not h[rows, choice].all():
+            raise InvalidArgumentError("every human_choice must be a member of its human set")
+    v_star = np.where(union, v[None, :], -np.inf).max(axis=1)
+    attains = union & (level == 0)
     in_both = attains & r & h
     in_robot = attains & r & ~h
     in_human = attains & ~r
     both = in_both.any(axis=1)
     robot_only = ~both & in_robot.any(axis=1)
-    optimum = np.where(both, "BOTH", np.where(robot_only, "ROBOT_ONLY", "HUMAN_ONLY"))
+    optimum = np.where(both, 0, np.where(robot_only, 1, 2))  # LOCATIONS order
     best = np.where(
         both,
         in_both.argmax(axis=1),
@@ -521,26 +632,14 @@ def classify_masks(
     r_extra = (r & ~h).any(axis=1)
     h_extra = (h & ~r).any(axis=1)
     meet = (r & h).any(axis=1)
-    rel = np.where(
-        equal,
-        "EQUAL",
-        np.where(
-            ~r_extra,
-            "SUBSET",
-            np.where(~h_extra, "SUPERSET", np.where(meet, "INTERSECTING", "DISJOINT")),
-        ),
-    )
-    digit = np.where(rel == "SUBSET", "1", np.where(rel == "SUPERSET", "2", "3"))
-    letter = np.where(both, "A", "B")
-    codes = np.char.add(letter, digit).astype("<U12")
-    codes = np.where(optimum == "HUMAN_ONLY", "UNCLASSIFIED", codes)
-    codes = np.where(equal, "EXACT", codes)
-    codes = np.where(~r[rows, choice], "DETECTABLE", codes)
+    rel = np.where(equal, 0, np.where(~r_extra, 1, np.where(~h_extra, 2, np.where(meet, 3, 4))))
+    inside = r[rows, choice]
+    code = _CODE_TABLE[inside.astype(np.intp), rel, optimum]
     return MaskClassification(
-        codes=codes,
+        code=code,
         human_choice=choice.astype(np.intp),
-        relation=rel.astype("<U12"),
-        optimum=optimum.astype("<U12"),
+        relation=rel.astype(np.int8),
+        optimum=optimum.astype(np.int8),
         best=best.astype(np.intp),
         v_star=v_star,
     )

@@ -9,7 +9,8 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.gridworld.world import Cell, _as_cell, _as_int, validate_lava
+from csmisspec_theory.validation import as_int
+from csmisspec_theory.worlds.gridworld.world import Cell, as_cell, validate_lava
 
 __all__ = ["generate_lava", "load_lava", "save_lava"]
 
@@ -64,11 +65,11 @@ def generate_lava(
         )
     if not isinstance(shape, tuple | list) or len(shape) != 2:
         raise InvalidTypeError(f"shape must be a pair (H, W) of integers, got {shape!r}")
-    n_rows = _as_int(shape[0], "shape[0] (H)")
-    n_cols = _as_int(shape[1], "shape[1] (W)")
+    n_rows = as_int(shape[0], "shape[0] (H)")
+    n_cols = as_int(shape[1], "shape[1] (W)")
     if n_rows < 1 or n_cols < 1:
         raise InvalidArgumentError(f"shape must have H >= 1 and W >= 1, got {(n_rows, n_cols)}")
-    blobs = _as_int(n_blobs, "n_blobs")
+    blobs = as_int(n_blobs, "n_blobs")
     if blobs < 0:
         raise InvalidArgumentError(f"n_blobs must be >= 0, got {blobs}")
     r_low, r_high = _range(radius, "radius")
@@ -80,7 +81,7 @@ def generate_lava(
     floor_f = float(floor)
     if not 0.0 <= floor_f < 1.0:
         raise InvalidArgumentError(f"floor must be in [0, 1), got {floor!r}")
-    clear_cells = [_as_cell(c, "clear cell", (n_rows, n_cols)) for c in clear]
+    clear_cells = [as_cell(c, "clear cell", (n_rows, n_cols)) for c in clear]
 
     centres = rng.uniform(0.0, 1.0, size=(blobs, 2)) * np.array([n_rows, n_cols]) - 0.5
     radii = rng.uniform(r_low, r_high, size=blobs)

@@ -1,4 +1,4 @@
-"""The gridworld layer: lava worlds, their state graph, exact planning and pair evaluation.
+"""The gridworld world: lava worlds, their state graph, exact planning and the paper's prior.
 
 The gridworld is one client of the formal layer (SPEC §3): a choice is a
 :class:`Trajectory`, its features are the lava, goal and alive counts, and the master choice
@@ -7,32 +7,35 @@ set holds every trajectory that is optimal for some parameter of the prior.
 
 from __future__ import annotations
 
-from csmisspec_theory.gridworld.environments import (
+from csmisspec_theory.worlds.gridworld.environments import (
     GOAL_BIAS_SEED,
     PAPER_SEEDS,
     goal_bias_gridworld,
     paper_gridworlds,
     seeded_gridworld,
 )
-from csmisspec_theory.gridworld.evaluation import (
-    EVALUATION_TOL,
-    EvaluationBatch,
-    PairEvaluation,
-    evaluate_masks,
-    evaluate_pair,
-    evaluate_pairs,
-)
-from csmisspec_theory.gridworld.lava import generate_lava, load_lava, save_lava
-from csmisspec_theory.gridworld.planning import (
+from csmisspec_theory.worlds.gridworld.lava import generate_lava, load_lava, save_lava
+from csmisspec_theory.worlds.gridworld.planning import (
+    DP_BACKENDS,
     MASTER_SET_TOL,
+    GridworldPlanner,
     Trajectory,
     master_choice_set,
     optimal_trajectories,
     optimal_trajectory,
     optimal_values,
+    planner_for,
     rollout,
 )
-from csmisspec_theory.gridworld.world import (
+from csmisspec_theory.worlds.gridworld.prior import (
+    DEFAULT_K,
+    DEFAULT_W_GOAL,
+    circle_prior,
+    default_theta_star,
+    default_theta_star_index,
+    theta_star_at,
+)
+from csmisspec_theory.worlds.gridworld.world import (
     ACTION_NAMES,
     ACTIONS,
     FEATURE_NAMES,
@@ -43,19 +46,20 @@ from csmisspec_theory.gridworld.world import (
 __all__ = [
     "ACTIONS",
     "ACTION_NAMES",
-    "EVALUATION_TOL",
+    "DEFAULT_K",
+    "DEFAULT_W_GOAL",
+    "DP_BACKENDS",
     "FEATURE_NAMES",
     "GOAL_BIAS_SEED",
     "MASTER_SET_TOL",
     "PAPER_SEEDS",
     "Cell",
-    "EvaluationBatch",
     "Gridworld",
-    "PairEvaluation",
+    "GridworldPlanner",
     "Trajectory",
-    "evaluate_masks",
-    "evaluate_pair",
-    "evaluate_pairs",
+    "circle_prior",
+    "default_theta_star",
+    "default_theta_star_index",
     "generate_lava",
     "goal_bias_gridworld",
     "load_lava",
@@ -64,7 +68,9 @@ __all__ = [
     "optimal_trajectory",
     "optimal_values",
     "paper_gridworlds",
+    "planner_for",
     "rollout",
     "save_lava",
     "seeded_gridworld",
+    "theta_star_at",
 ]

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from csmisspec_theory.errors import InvalidArgumentError
-from csmisspec_theory.gridworld.lava import generate_lava
-from csmisspec_theory.gridworld.world import Gridworld
+from csmisspec_theory.worlds.gridworld.lava import generate_lava
+from csmisspec_theory.worlds.gridworld.world import Gridworld
 
 __all__ = [
     "GOAL_BIAS_SEED",
@@ -28,7 +28,7 @@ def seeded_gridworld(
 ) -> Gridworld:
     """A world of the package's lava generator: the recipe of every built-in world.
 
-    :func:`~csmisspec_theory.gridworld.lava.generate_lava` on ``shape`` with its default
+    :func:`~csmisspec_theory.worlds.gridworld.lava.generate_lava` on ``shape`` with its default
     options and ``numpy.random.default_rng(seed)``, the start ``(0, 0)`` and the goal (the lower
     right corner) kept lava-free. :func:`paper_gridworlds` are seeds 0–3 at 20 × 20 with horizon
     35, :func:`goal_bias_gridworld` is seed :data:`GOAL_BIAS_SEED` at 10 × 10 with horizon 10.

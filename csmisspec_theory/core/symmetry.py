@@ -20,7 +20,7 @@ from typing import Any, Generic, TypeVar
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.choices import as_choice_set
+from csmisspec_theory.core.choices import as_choice_set
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = ["PairSampler", "SymmetricDistribution", "symmetrized"]

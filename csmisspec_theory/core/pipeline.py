@@ -1,0 +1,438 @@
+r"""The one evaluation pipeline of the package (SPEC §6.1; paper, Sections 4.1 and 4.3).
+
+A tuple ``⟨C_R, C_H⟩`` over a master set of choices is evaluated by one chain:
+
+1. the **human model** picks ``c_H`` from ``C_H`` (for instance
+   :class:`~csmisspec_theory.models.humans.OptimalHuman`, SPEC §2.2's optimal human);
+2. the tuple is **classified** (:func:`~csmisspec_theory.core.choices.classify_masks`);
+3. the **robot model** infers ``B_R = B(· | c_H, C_R)`` and the reference model
+   ``B_H = B(· | c_H, C_H)`` (for instance :class:`~csmisspec_theory.models.robots.BoltzmannRobot`,
+   the paper's Eq. 2);
+4. the **planner** (supplied by the world) maps each belief's mean parameters to a plan;
+5. the **measures**: ``ΔH = H(B_H) − H(B_R)`` and regret ``θ*·φ(ξ*(θ̄_H)) − θ*·φ(ξ*(θ̄_R))``.
+
+A :class:`ChoiceProblem` holds what a feedback type contributes: the value matrix ``U`` of the
+master elements over the prior grid, their true values under ``θ*`` and the world's planner.
+Everything is batched over tuples; a single tuple is a batch of one, so both forms share one code
+path. Models and planners are values passed in (any object with the protocol's method), never
+subclasses of a base; the implementations live in :mod:`csmisspec_theory.models` and the worlds,
+above this layer.
+
+Posteriors and plans depend only on (set, chosen element), so a tuple and its swap are computed
+by exactly the same arithmetic and their measures negate each other to the last bit (the
+anti-symmetry behind Theorem 1).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.core.choices import (
+    Classification,
+    MaskClassification,
+    MisspecificationClass,
+    classify_masks,
+)
+from csmisspec_theory.core.inference import Belief, BeliefBatch, Prior, linear_rewards
+from csmisspec_theory.core.measures import Planner, plan_returns
+from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
+from csmisspec_theory.validation import TIE_TOL, check_tol, float_array, readonly
+
+__all__ = [
+    "ChoiceProblem",
+    "EvaluationBatch",
+    "HumanModel",
+    "PairEvaluation",
+    "Planner",
+    "RobotModel",
+    "evaluate",
+]
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+IntArray = npt.NDArray[np.intp]
+
+
+class HumanModel(Protocol):
+    """How the human picks feedback from ``C_H`` (step 1 of the pipeline)."""
+
+    def choose(self, values: FloatArray, robot: BoolArray, human: BoolArray) -> IntArray:
+        """The master index of the human's choice in each tuple.
+
+        Args:
+            values: True values ``v`` of the master elements, ``(n,)``.
+            robot: ``C_R`` masks, ``(P, n)``.
+            human: ``C_H`` masks, ``(P, n)``.
+
+        Returns:
+            ``(P,)`` master indices, each inside its ``C_H``.
+        """
+        ...
+
+
+class RobotModel(Protocol):
+    """How a belief is inferred from a choice out of an assumed set (step 3)."""
+
+    def beliefs(
+        self, values: FloatArray, members: BoolArray, chosen: IntArray, prior: Prior
+    ) -> BeliefBatch:
+        """Beliefs for ``(set, chosen)`` cases over the master value matrix ``U`` ``(K, n)``."""
+        ...
+
+
+@dataclass(frozen=True, eq=False)
+class ChoiceProblem:
+    r"""A master set of one feedback type in one world, ready for :func:`evaluate`.
+
+    Attributes:
+        values: ``U`` ``(K, n)``: the value of each master element under each prior parameter
+            (for a θ-independent grounding, ``Φ θᵀ``).
+        true_values: ``v`` ``(n,)``: each element's value under ``θ*`` (the human's reward).
+        prior: The prior over parameters.
+        theta_star: The true parameters ``θ*`` ``(d,)``, which score the plans.
+        planner: The world's planner.
+        elements: The master elements themselves (trajectories, …), for per-tuple objects;
+            ``None`` when only arrays are wanted.
+    """
+
+    values: FloatArray
+    true_values: FloatArray
+    prior: Prior
+    theta_star: FloatArray
+    planner: Planner
+    elements: Sequence[Any] | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.prior, Prior):
+            raise InvalidTypeError(f"prior must be a Prior, got {type(self.prior).__name__}")
+        u = float_array(self.values, "values", 2)
+        v = float_array(self.true_values, "true_values", 1)
+        t = float_array(self.theta_star, "theta_star", 1)
+        if u.shape[0] != self.prior.k or u.shape[1] != v.size or v.size == 0:
+            raise InvalidArgumentError(
+                f"values must be (K = {self.prior.k}, n) and true_values (n,); got {u.shape} "
+                f"and {v.shape}"
+            )
+        if t.shape != (self.prior.dim,):
+            raise InvalidArgumentError(
+                f"theta_star must have shape ({self.prior.dim},), got {t.shape}"
+            )
+        if self.elements is not None and len(self.elements) != v.size:
+            raise InvalidArgumentError(
+                f"elements has {len(self.elements)} entries for {v.size} master values"
+            )
+        object.__setattr__(self, "values", readonly(u))
+        object.__setattr__(self, "true_values", readonly(v))
+        object.__setattr__(self, "theta_star", readonly(t))
+
+    @classmethod
+    def linear(
+        cls,
+        features: npt.ArrayLike,
+        prior: Prior,
+        theta_star: npt.ArrayLike,
+        planner: Planner,
+        elements: Sequence[Any] | None = None,
+    ) -> ChoiceProblem:
+        """The problem of a θ-independent grounding with feature rows ``Φ`` ``(n, d)``."""
+        f = float_array(features, "features", 2)
+        t = float_array(theta_star, "theta_star", 1)
+        if f.shape[1] != prior.dim or t.shape != (prior.dim,):
+            raise InvalidArgumentError(
+                f"features (n, {prior.dim}) and theta_star ({prior.dim},) must match the "
+                f"prior's dimension; got {f.shape} and {t.shape}"
+            )
+        return cls(
+            values=linear_rewards(prior.thetas, f),
+            true_values=linear_rewards(t[None, :], f)[0],
+            prior=prior,
+            theta_star=t,
+            planner=planner,
+            elements=elements,
+        )
+
+    @property
+    def size(self) -> int:
+        """The number ``n`` of master elements."""
+        return int(self.true_values.shape[0])
+
+
+@dataclass(frozen=True, eq=False)
+class EvaluationBatch:
+    r"""The evaluation of many tuples of one master set, as aligned arrays (one row a tuple).
+
+    Attributes:
+        classification: Codes, relations, optima, best elements and human choices.
+        robot: ``C_R`` membership masks, shape ``(P, n)``.
+        human: ``C_H`` membership masks, shape ``(P, n)``.
+        entropy_h: ``H(B_H)`` in nats, ``(P,)``.
+        entropy_r: ``H(B_R)``, ``(P,)``.
+        entropy_change: ``ΔH = H(B_H) − H(B_R)``, ``(P,)``.
+        mean_h: ``θ̄_H``, ``(P, d)``.
+        mean_r: ``θ̄_R``, ``(P, d)``.
+        return_h: ``θ*·φ(ξ*(θ̄_H))``, ``(P,)``.
+        return_r: ``θ*·φ(ξ*(θ̄_R))``, ``(P,)``.
+        regret: ``return_h − return_r``, ``(P,)``.
+        plans: The optimal plans of the distinct mean parameters.
+        plan_h: Index into ``plans`` of ``ξ*(θ̄_H)``, ``(P,)``.
+        plan_r: Index into ``plans`` of ``ξ*(θ̄_R)``, ``(P,)``.
+        probs_h: ``B_H``, ``(P, K)`` (``(0, K)`` when not kept).
+        probs_r: ``B_R``, ``(P, K)`` (likewise).
+        thetas: The prior's grid, ``(K, d)``.
+    """
+
+    classification: MaskClassification
+    robot: BoolArray
+    human: BoolArray
+    entropy_h: FloatArray
+    entropy_r: FloatArray
+    entropy_change: FloatArray
+    mean_h: FloatArray
+    mean_r: FloatArray
+    return_h: FloatArray
+    return_r: FloatArray
+    regret: FloatArray
+    plans: list[Any]
+    plan_h: IntArray
+    plan_r: IntArray
+    probs_h: FloatArray
+    probs_r: FloatArray
+    thetas: FloatArray
+
+    def __len__(self) -> int:
+        return int(self.regret.shape[0])
+
+    @property
+    def code(self) -> npt.NDArray[np.int8]:
+        """Integer class codes, ``(P,)`` (see :meth:`where`)."""
+        return self.classification.code
+
+    def where(self, cls: MisspecificationClass | str) -> BoolArray:
+        """Boolean mask of the tuples of class ``cls``, ``(P,)``."""
+        return self.classification.where(cls)
+
+    @property
+    def human_choice(self) -> IntArray:
+        """Master index of each tuple's human choice ``c_H``, ``(P,)``."""
+        return self.classification.human_choice
+
+    def objects(self, master: Sequence[Any]) -> list[PairEvaluation]:
+        """One :class:`PairEvaluation` per tuple (needs the kept beliefs)."""
+        if self.probs_h.shape[0] != len(self):
+            raise InvalidArgumentError("the beliefs were not kept (keep_probs=False)")
+        beliefs_h = BeliefBatch(self.probs_h, self.thetas)
+        beliefs_r = BeliefBatch(self.probs_r, self.thetas)
+        out = []
+        for p in range(len(self)):
+            cls = self.classification.classification(p, master)
+            ret_h, ret_r = float(self.return_h[p]), float(self.return_r[p])
+            out.append(
+                PairEvaluation(
+                    entropy_change=float(self.entropy_change[p]),
+                    regret=ret_h - ret_r,
+                    classification=cls,
+                    belief_h=beliefs_h[p],
+                    belief_r=beliefs_r[p],
+                    human_choice=cls.human_choice,
+                    human_choice_index=int(self.classification.human_choice[p]),
+                    mean_h=self.mean_h[p],
+                    mean_r=self.mean_r[p],
+                    plan_h=self.plans[int(self.plan_h[p])],
+                    plan_r=self.plans[int(self.plan_r[p])],
+                    return_h=ret_h,
+                    return_r=ret_r,
+                )
+            )
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class PairEvaluation:
+    r"""The evaluation of one tuple ``⟨C_R, C_H⟩`` (SPEC §2.5).
+
+    Attributes:
+        entropy_change: ``ΔH = H(B_H) − H(B_R)`` in nats; positive means overconfidence.
+        regret: ``θ*·φ(plan_h) − θ*·φ(plan_r)``; can be negative.
+        classification: The class of the tuple (never DETECTABLE), computed with the true
+            reward and ``tol = 1e-9``; its ``human_choice`` is ``c_H``.
+        belief_h: ``B_H = B(· | c_H, C_H)``.
+        belief_r: ``B_R = B(· | c_H, C_R)``.
+        human_choice: ``c_H``, the human's choice.
+        human_choice_index: The row of ``c_H`` in the master list.
+        mean_h: ``θ̄_H``, the mean of ``B_H``, shape ``(d,)``.
+        mean_r: ``θ̄_R``, shape ``(d,)``.
+        plan_h: ``ξ*(θ̄_H)``, the optimal plan for ``θ̄_H``.
+        plan_r: ``ξ*(θ̄_R)``.
+        return_h: ``θ*·φ(plan_h)``.
+        return_r: ``θ*·φ(plan_r)``.
+    """
+
+    entropy_change: float
+    regret: float
+    classification: Classification[Any]
+    belief_h: Belief
+    belief_r: Belief
+    human_choice: Any
+    human_choice_index: int
+    mean_h: FloatArray
+    mean_r: FloatArray
+    plan_h: Any
+    plan_r: Any
+    return_h: float
+    return_r: float
+
+    def __repr__(self) -> str:
+        return (
+            f"PairEvaluation(class={self.classification.code}, "
+            f"entropy_change={self.entropy_change:.6g}, regret={self.regret:.6g})"
+        )
+
+
+def _check_masks(problem: ChoiceProblem, robot: Any, human: Any) -> tuple[BoolArray, BoolArray]:
+    r = np.asarray(robot)
+    h = np.asarray(human)
+    if r.dtype != np.bool_ or h.dtype != np.bool_:
+        raise InvalidTypeError("robot and human must be boolean membership masks")
+    n = problem.size
+    if r.ndim != 2 or r.shape != h.shape or r.shape[1] != n:
+        raise InvalidArgumentError(
+            f"robot and human masks must both have shape (P, {n}); got {r.shape} and {h.shape}"
+        )
+    return r, h
+
+
+def evaluate(
+    problem: ChoiceProblem,
+    robot: npt.ArrayLike,
+    human: npt.ArrayLike,
+    *,
+    human_model: HumanModel,
+    robot_model: RobotModel,
+    reference_model: RobotModel | None = None,
+    tol: float = TIE_TOL,
+    keep_probs: bool = True,
+) -> EvaluationBatch:
+    r"""Evaluate tuples ``⟨C_R, C_H⟩`` of a master set: the pipeline of the module docstring.
+
+    Args:
+        problem: The master set's values, the prior, ``θ*`` and the planner.
+        robot: ``C_R`` masks, boolean ``(P, n)``, sets in master order.
+        human: ``C_H`` masks, likewise.
+        human_model: Picks ``c_H`` (e.g. ``OptimalHuman()``).
+        robot_model: Infers ``B_R`` (e.g. ``BoltzmannRobot(beta)``).
+        reference_model: Infers the correctly specified ``B_H``; the robot model by default.
+        tol: Tie tolerance of the classification (``1e-9``).
+        keep_probs: Keep the ``(P, K)`` beliefs (``False`` saves memory in large runs).
+
+    Returns:
+        The :class:`EvaluationBatch`.
+
+    Raises:
+        UndefinedMeasureError: When a tuple is DETECTABLE (``c_H ∉ C_R``): ``B_R`` is undefined.
+        InvalidArgumentError: For masks of the wrong shape or empty sets.
+
+    Examples:
+        Three options with features ``(quality,)``; the human considered two of them, the
+        robot assumes all three (class B2: the best option is only in the robot's set).
+
+        >>> from csmisspec_theory.core.inference import Prior
+        >>> from csmisspec_theory.core.measures import ChoicePlanner
+        >>> from csmisspec_theory.models import BoltzmannRobot, OptimalHuman
+        >>> prior = Prior([[1.0], [-1.0]])
+        >>> options = [[0.0], [1.0], [2.0]]
+        >>> problem = ChoiceProblem.linear(options, prior, [1.0], ChoicePlanner(options))
+        >>> batch = evaluate(problem, [[True, True, True]], [[True, True, False]],
+        ...                  human_model=OptimalHuman(), robot_model=BoltzmannRobot())
+        >>> str(batch.classification.classes()[0]), int(batch.human_choice[0])
+        ('B2', 1)
+        >>> round(float(batch.entropy_change[0]), 4), float(batch.regret[0])
+        (-0.1109, 2.0)
+
+        The two likelihoods of the choice are equal under ``C_R``, so ``B_R`` is the uniform
+        prior (its mean plans the worst option), while ``B_H`` leans to ``θ = +1``.
+    """
+    if not isinstance(problem, ChoiceProblem):
+        raise InvalidTypeError(f"problem must be a ChoiceProblem, got {type(problem).__name__}")
+    r, h = _check_masks(problem, robot, human)
+    t = check_tol(tol)
+    infer_r = robot_model
+    infer_h = infer_r if reference_model is None else reference_model
+    choice = np.asarray(human_model.choose(problem.true_values, r, h), dtype=np.intp)
+    cls = classify_masks(problem.true_values, r, h, tol=t, human_choice=choice)
+    bad = np.flatnonzero(cls.where(MisspecificationClass.DETECTABLE))
+    if bad.size:
+        raise UndefinedMeasureError(
+            f"pairs[{int(bad[0])}] is DETECTABLE: the human's choice is not in the robot's set, "
+            "so the robot's belief B_R is undefined and so are entropy change and regret"
+        )
+    count = r.shape[0]
+    if infer_h == infer_r:
+        probs_u, ent_u, means_u, case_of = _beliefs(
+            infer_r, problem, np.concatenate([h, r]), np.concatenate([choice, choice])
+        )
+    else:
+        ph, eh, mh, ch = _beliefs(infer_h, problem, h, choice)
+        pr, er, mr, cr = _beliefs(infer_r, problem, r, choice)
+        probs_u, ent_u, means_u = (np.concatenate(x) for x in ((ph, pr), (eh, er), (mh, mr)))
+        case_of = np.concatenate([ch, cr + ph.shape[0]])
+    # Plans of the distinct cases' means only: the same distinct means as over every row.
+    plans, plan_u, ret_u = plan_returns(problem.planner, means_u, problem.theta_star)
+    ent, means, ret, inverse = ent_u[case_of], means_u[case_of], ret_u[case_of], plan_u[case_of]
+    probs_all = probs_u[case_of] if keep_probs else probs_u[:0]
+    if keep_probs:
+        probs_all.setflags(write=False)
+        probs_h, probs_r = probs_all[:count], probs_all[count:]
+    else:
+        probs_h = probs_r = np.zeros((0, problem.prior.k))
+    return EvaluationBatch(
+        classification=cls,
+        robot=r,
+        human=h,
+        entropy_h=ent[:count],
+        entropy_r=ent[count:],
+        entropy_change=ent[:count] - ent[count:],
+        mean_h=means[:count],
+        mean_r=means[count:],
+        return_h=ret[:count],
+        return_r=ret[count:],
+        regret=ret[:count] - ret[count:],
+        plans=plans,
+        plan_h=inverse[:count].astype(np.intp),
+        plan_r=inverse[count:].astype(np.intp),
+        probs_h=probs_h,
+        probs_r=probs_r,
+        thetas=problem.prior.thetas,
+    )
+
+
+def _beliefs(
+    model: RobotModel, problem: ChoiceProblem, members: BoolArray, chosen: IntArray
+) -> tuple[FloatArray, FloatArray, FloatArray, IntArray]:
+    """``(probs, entropies, means)`` of the distinct (set, chosen) cases, and each row's case.
+
+    Rows of a posterior batch do not depend on the other rows, so computing each distinct case
+    once changes the cost, never a bit of the result.
+    """
+    n = problem.size
+    cases = np.concatenate([members, chosen[:, None] == np.arange(n)[None, :]], axis=1)
+    _, first, case_of = np.unique(_row_keys(cases), return_index=True, return_inverse=True)
+    case_of = case_of.reshape(-1)
+    unique = model.beliefs(problem.values, members[first], chosen[first], problem.prior)
+    return unique.probs, unique.entropies(), unique.means(), case_of.astype(np.intp)
+
+
+def _row_keys(rows: BoolArray) -> npt.NDArray[Any]:
+    """One sortable key per boolean row (packed bits; a ``uint64`` when they fit)."""
+    packed = np.packbits(rows, axis=1)
+    width = packed.shape[1]
+    if width <= 8:
+        padded = np.zeros((packed.shape[0], 8), dtype=np.uint8)
+        padded[:, :width] = packed
+        keys: npt.NDArray[Any] = padded.view(np.uint64).reshape(-1)
+        return keys
+    return np.ascontiguousarray(packed).view(np.dtype((np.void, width))).reshape(-1)

@@ -1,0 +1,55 @@
+"""Human models: how the human picks feedback from ``C_H`` (step 1 of the pipeline).
+
+Each is a value with a ``choose(values, robot, human)`` method
+(:class:`~csmisspec_theory.core.pipeline.HumanModel`). Today: the paper's optimal human. Noisy
+and biased humans go here, each in its own module.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.core.choices import classify_masks
+from csmisspec_theory.validation import TIE_TOL, check_tol
+
+__all__ = ["OptimalHuman", "optimal_human_choices"]
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+IntArray = npt.NDArray[np.intp]
+
+
+def optimal_human_choices(
+    values: npt.ArrayLike, robot: npt.ArrayLike, human: npt.ArrayLike, *, tol: float = 0.0
+) -> IntArray:
+    """The optimal human's choice of every tuple (SPEC §2.2), as master indices ``(P,)``.
+
+    A maximiser of ``v`` over ``C_H`` (tie classes over ``C_R ∪ C_H``), preferring one in
+    ``C_R``, then the lowest master index.
+
+    Examples:
+        >>> optimal_human_choices([1.0, 2.0, 2.0], [[True, False, True]], [[True, True, True]])
+        array([2])
+    """
+    return classify_masks(values, robot, human, tol=tol).human_choice
+
+
+@dataclass(frozen=True)
+class OptimalHuman:
+    """The paper's human: picks the best element of ``C_H`` (SPEC §2.2's tie rule).
+
+    Attributes:
+        tol: The tie tolerance (``1e-9`` in pair evaluation: feature counts are float sums).
+    """
+
+    tol: float = TIE_TOL
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "tol", check_tol(self.tol))
+
+    def choose(self, values: FloatArray, robot: BoolArray, human: BoolArray) -> IntArray:
+        """The optimal choice of each tuple (:func:`optimal_human_choices`)."""
+        return optimal_human_choices(values, robot, human, tol=self.tol)

@@ -1,0 +1,258 @@
+"""Reproduce the paper: every table, figure and claim C1–C9, ours beside the paper's (SPEC §4).
+
+:func:`reproduce` runs
+
+* the **paper run**: 4 worlds × ``tuples_per_class`` tuples of each class (the paper's
+  N = 24 per class), which gives Tables 2–4 and the box plots;
+* a **large run**: ``samples`` tuples per class spread over the worlds, which decides the
+  statistical claims C4–C6 with bootstrap confidence intervals;
+* **goal bias** in the fifth world (claim C8);
+* the **exact mode**: every ordered pair of subsets of the first ``exact_n`` master elements of
+  each world, for the exact symmetric-mixture expectations (C3, C9) and the worst case (C7);
+
+then decides the registered claims (:data:`~csmisspec_theory.reproduction.claims.CLAIMS`),
+computes what the figures show, and writes CSV and Markdown tables, ``claims.md``/``claims.json``,
+figures and ``metadata.json`` into the output folder. All files are written to a temporary
+folder first and moved into place at the end, so an interrupted run leaves no half-written
+output. The same configuration gives byte-identical CSV and Markdown files.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import tempfile
+import time
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.core.choices import MisspecificationClass
+from csmisspec_theory.core.inference import Prior
+from csmisspec_theory.core.pipeline import EvaluationBatch
+from csmisspec_theory.core.sampling import sample_tuples
+from csmisspec_theory.reproduction.claims import ClaimInputs, decide_claims
+from csmisspec_theory.reproduction.config import ReproductionConfig, ReproductionResult
+from csmisspec_theory.reproduction.exact import exact_enumeration
+from csmisspec_theory.reproduction.formats import csv_table
+from csmisspec_theory.reproduction.report import (
+    claims_json,
+    claims_markdown,
+    metadata,
+    summary_markdown,
+)
+from csmisspec_theory.reproduction.runs import RandomizedRun, goal_bias_tuple, run_randomized
+from csmisspec_theory.reproduction.setup import WorldSetup, evaluate_setup, setup_world
+from csmisspec_theory.reproduction.tables import per_sample_rows, tables
+from csmisspec_theory.worlds.gridworld.prior import circle_prior, theta_star_at
+
+__all__ = ["STAGES", "FigureData", "figure_data", "reproduce"]
+
+M = MisspecificationClass
+
+STAGES = (
+    "master sets",
+    "paper run",
+    "large run",
+    "goal bias",
+    "exact enumeration",
+    "tables and claims",
+    "figures",
+)
+"""The named stages of a run, in order (the progress display and ``metadata.json`` timings)."""
+
+
+@dataclass(frozen=True, eq=False)
+class FigureData:
+    """Everything the figures draw, computed by the run (plotting only draws).
+
+    Attributes:
+        paper: The paper run.
+        large: The large run, or ``None``.
+        goal_setup: The goal-bias world.
+        goal: The goal-bias tuple's evaluation.
+        prior: The prior (for the belief plots).
+        theta_star: The true parameters.
+        example_world: The world of the B2/B3 example (paper's Figs. 3, 6–8).
+        example_b3: Index of the example B3 tuple in that world's paper-run results.
+        example_b2: The evaluation of its B2 counterpart ``⟨C_R3 ∪ C_H, C_H⟩``.
+    """
+
+    paper: RandomizedRun
+    large: RandomizedRun | None
+    goal_setup: WorldSetup
+    goal: EvaluationBatch
+    prior: Prior
+    theta_star: npt.NDArray[np.float64]
+    example_world: int
+    example_b3: int
+    example_b2: EvaluationBatch
+
+
+def _example_b3(run: RandomizedRun) -> tuple[int, int]:
+    """The world and index of the B3 tuple with the largest regret (first on ties)."""
+    best = (-np.inf, 0, 0)
+    for w, res in enumerate(run.results):
+        for i in np.flatnonzero(res.where(M.B3)):
+            if res.regret[i] > best[0]:
+                best = (float(res.regret[i]), w, int(i))
+    return best[1], best[2]
+
+
+def figure_data(
+    paper: RandomizedRun,
+    large: RandomizedRun | None,
+    goal_setup: WorldSetup,
+    goal: EvaluationBatch,
+    prior: Prior,
+    theta_star: npt.NDArray[np.float64],
+    beta: float,
+) -> FigureData:
+    """The figures' data; the B2 example is ``⟨C_R3 ∪ C_H, C_H⟩`` for the largest-regret B3 tuple.
+
+    The same human set and choice with the optimum still only in the robot's set, so the tuple
+    is B2.
+    """
+    w, i3 = _example_b3(paper)
+    res = paper.results[w]
+    b2 = evaluate_setup(
+        paper.setups[w], (res.robot[i3] | res.human[i3])[None, :], res.human[i3][None, :], beta
+    )
+    # internal invariants: see the docstring
+    assert b2.classification.classes()[0] is M.B2
+    assert b2.human_choice[0] == res.human_choice[i3]
+    return FigureData(paper, large, goal_setup, goal, prior, theta_star, w, i3, b2)
+
+
+@contextmanager
+def _staging(out: Path) -> Iterator[Path]:
+    """A temporary folder beside ``out`` whose files are moved into ``out`` on success only."""
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
+    try:
+        yield tmp
+        out.mkdir(parents=True, exist_ok=True)
+        for f in sorted(tmp.iterdir()):
+            os.replace(f, out / f.name)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def reproduce(
+    config: ReproductionConfig,
+    out: str | os.PathLike[str],
+    *,
+    progress: bool = False,
+    worlds: Sequence[Any] | None = None,
+    goal_world: Any | None = None,
+) -> ReproductionResult:
+    """Run the whole reproduction and write its outputs into ``out``.
+
+    Args:
+        config: The configuration.
+        out: Output folder (created; existing files of the same names are replaced).
+        progress: Show a progress bar on the terminal.
+        worlds: The randomised-experiment worlds; the paper's four by default.
+        goal_world: The goal-bias world; the package's fifth world by default.
+
+    Returns:
+        The :class:`~csmisspec_theory.reproduction.config.ReproductionResult`.
+    """
+    from rich.progress import Progress
+
+    from csmisspec_theory.worlds.gridworld import goal_bias_gridworld, paper_gridworlds
+
+    timings: dict[str, float] = {}
+    t_all = time.perf_counter()
+    rng = np.random.default_rng(config.seed)
+    prior = circle_prior(config.k, config.w_goal)
+    theta_star = theta_star_at(prior, config.theta_star_index)
+    world_list = list(paper_gridworlds() if worlds is None else worlds)
+    gworld = goal_bias_gridworld() if goal_world is None else goal_world
+    large_per_world = math.ceil(config.samples / len(world_list)) if config.samples else 0
+    if config.a3_mode == "symmetric" and large_per_world % 2:
+        large_per_world += 1
+    stages = [s for s in STAGES if config.figures or s != "figures"]
+
+    with Progress(disable=not progress, transient=True) as bar, _staging(Path(out)) as tmp:
+        task = bar.add_task(stages[0], total=len(stages))
+        clock = [time.perf_counter()]
+
+        def step(name: str) -> None:
+            now = time.perf_counter()
+            timings[name] = now - clock[0]
+            clock[0] = now
+            following = stages.index(name) + 1
+            bar.update(task, advance=1, description=stages[min(following, len(stages) - 1)])
+
+        setups = [setup_world(f"world {i}", w, prior, theta_star) for i, w in enumerate(world_list)]
+        goal_setup = setup_world("goal bias", gworld, prior, theta_star)
+        step("master sets")
+
+        modes: dict[str, Any] = {"a2": config.a2_mode, "a3": config.a3_mode}
+        paper = run_randomized(setups, config.beta, rng, per_class=config.tuples_per_class, **modes)
+        # Claim C9's own A3 tuples, in swap-closed halves (never used by the tables).
+        c9_pairs = [
+            sample_tuples(
+                s.values, M.A3, 2 * math.ceil(config.tuples_per_class / 2), rng, symmetric=True
+            )
+            for s in setups
+        ]
+        step("paper run")
+
+        large = (
+            run_randomized(
+                setups, config.beta, rng, per_class=large_per_world, keep_probs=False, **modes
+            )
+            if large_per_world
+            else None
+        )
+        step("large run")
+
+        g_robot, g_human = goal_bias_tuple(goal_setup)
+        goal = evaluate_setup(goal_setup, g_robot, g_human, config.beta)
+        step("goal bias")
+
+        exact = [
+            exact_enumeration(s, config.beta, min(config.exact_n, len(s.master)))
+            for s in setups
+            if config.exact_n
+        ]
+        step("exact enumeration")
+
+        files: dict[str, str] = {}
+        h, rows = per_sample_rows("paper", paper)
+        files["samples.csv"] = csv_table(h, rows)
+        if large is not None:
+            h, rows = per_sample_rows("large", large)
+            files["samples_large.csv"] = csv_table(h, rows)
+        claims = decide_claims(ClaimInputs(config, paper, large, goal, exact, c9_pairs, rng))
+        files.update(tables(config, paper, large, goal, exact))
+        files["claims.md"] = claims_markdown(claims)
+        files["claims.json"] = claims_json(claims)
+        files["summary.md"] = summary_markdown(config, files, claims)
+        for name, text in files.items():
+            (tmp / name).write_text(text, encoding="utf-8")
+        step("tables and claims")
+
+        if config.figures:
+            from csmisspec_theory import plotting
+
+            data = figure_data(paper, large, goal_setup, goal, prior, theta_star, config.beta)
+            plotting.write_figures(tmp, data)
+            step("figures")
+
+        timings["total"] = time.perf_counter() - t_all
+        meta = metadata(config, theta_star, setups, goal_setup, timings)
+        text = json.dumps(meta, indent=2, allow_nan=False) + "\n"
+        (tmp / "metadata.json").write_text(text, encoding="utf-8")
+        written = sorted(p.name for p in tmp.iterdir())
+    records = {c.id: c.record() for c in claims}
+    return ReproductionResult(config, records, written, timings)

@@ -1,0 +1,92 @@
+"""Scaffolding shared by the experiment scripts in ``experiments/``: options, config, errors."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+from collections.abc import Callable, Mapping, Sequence
+from typing import Any, TypeVar
+
+from csmisspec_theory.errors import CsMisspecError, describe_os_error
+from csmisspec_theory.validation import check_beta
+
+__all__ = ["nonnegative_int", "run_script", "script_config", "script_parser"]
+
+_C = TypeVar("_C")
+
+
+def nonnegative_int(text: str) -> int:
+    """An ``argparse`` type for the experiment scripts: a non-negative integer."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {value}")
+    return value
+
+
+def script_parser(description: str) -> argparse.ArgumentParser:
+    """An argument parser with the options every experiment script has, all unset by default.
+
+    ``--k``, ``--beta``, ``--theta-star-index`` (SPEC §2.4: they are parameters of every
+    experiment) and ``--smoke``. Unset options are ``None``, so that :func:`script_config` can
+    tell an option given on the command line from a default.
+    """
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument("--k", type=nonnegative_int, help="points of the prior circle (72)")
+    parser.add_argument("--beta", type=float, help="rationality β (1.0)")
+    parser.add_argument(
+        "--theta-star-index",
+        type=nonnegative_int,
+        help="index of θ* in the prior (default: the point nearest 225°)",
+    )
+    parser.add_argument(
+        "--smoke", action="store_true", help="a seconds-long preset; explicit options still apply"
+    )
+    return parser
+
+
+def script_config(cls: Callable[..., _C], args: argparse.Namespace, smoke: Mapping[str, Any]) -> _C:
+    """An experiment script's typed configuration from its parsed options.
+
+    For each field of the dataclass ``cls``: the option given on the command line wins (a list
+    becomes a tuple); an option left unset takes the ``smoke`` preset's value under ``--smoke``,
+    and the configuration's default otherwise. A given ``beta`` is checked at once.
+    """
+    values: dict[str, Any] = {}
+    for field in dataclasses.fields(cls):  # type: ignore[arg-type]
+        given = getattr(args, field.name, None)
+        if given is not None:
+            values[field.name] = tuple(given) if isinstance(given, list) else given
+        elif getattr(args, "smoke", False) and field.name in smoke:
+            values[field.name] = smoke[field.name]
+    if "beta" in values:  # checked before any work, as the posterior would check it
+        check_beta(values["beta"])
+    return cls(**values)
+
+
+def run_script(
+    parser: argparse.ArgumentParser,
+    cls: Callable[..., _C],
+    main: Callable[[_C], object],
+    *,
+    smoke: Mapping[str, Any],
+    argv: Sequence[str] | None = None,
+) -> None:
+    """Parse, configure and run an experiment script; a user mistake exits 2 with one line.
+
+    A :class:`~csmisspec_theory.errors.CsMisspecError` or an ``OSError`` (a missing file, say)
+    is printed as ``error: …`` on stderr without a traceback.
+    """
+    args = parser.parse_args(argv)
+    try:
+        main(script_config(cls, args, smoke))
+    except CsMisspecError as exc:
+        parser.exit(2, f"error: {exc}\n")
+    except BrokenPipeError:  # the reader went away (e.g. `| head`): nothing to report
+        sys.stderr.close()
+        raise SystemExit(0) from None
+    except OSError as exc:
+        parser.exit(2, f"error: {describe_os_error(exc)}\n")

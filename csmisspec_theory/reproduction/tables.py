@@ -1,0 +1,144 @@
+"""The reproduction's tables: the paper's Tables 2–4 beside ours, per-class summaries, more."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from csmisspec_theory.core.choices import PAPER_CLASSES
+from csmisspec_theory.core.pipeline import EvaluationBatch
+from csmisspec_theory.reproduction.config import PAPER, ReproductionConfig
+from csmisspec_theory.reproduction.exact import ExactSummary
+from csmisspec_theory.reproduction.formats import csv_table, markdown_table
+from csmisspec_theory.reproduction.runs import RandomizedRun
+from csmisspec_theory.reproduction.statistics import summary_stats
+
+__all__ = ["CLASS_NAMES", "per_sample_rows", "tables"]
+
+CLASS_NAMES = [str(c) for c in PAPER_CLASSES]
+
+
+def per_sample_rows(run_name: str, run: RandomizedRun) -> tuple[list[str], list[list[Any]]]:
+    """The per-sample table of a run: one row per tuple (``samples.csv``)."""
+    headers = [
+        "run", "world", "tuple_id", "class", "size_r", "size_h", "entropy_change", "regret",
+        "human_choice", "robot", "human",
+        "mean_h_lava", "mean_h_goal", "mean_h_alive", "mean_r_lava", "mean_r_goal", "mean_r_alive",
+    ]  # fmt: skip
+    rows: list[list[Any]] = []
+    for setup, res, labels in zip(run.setups, run.results, run.labels, strict=True):
+        counter: dict[str, int] = {}
+        for i, lab in enumerate(labels):
+            name = str(lab)
+            tid = counter.get(name, 0)
+            counter[name] = tid + 1
+            rows.append(
+                [
+                    run_name,
+                    setup.name,
+                    tid,
+                    name,
+                    int(res.robot[i].sum()),
+                    int(res.human[i].sum()),
+                    float(res.entropy_change[i]),
+                    float(res.regret[i]),
+                    int(res.human_choice[i]),
+                    " ".join(str(j) for j in np.flatnonzero(res.robot[i])),
+                    " ".join(str(j) for j in np.flatnonzero(res.human[i])),
+                    *[float(v) for v in res.mean_h[i]],
+                    *[float(v) for v in res.mean_r[i]],
+                ]
+            )
+    return headers, rows
+
+
+def tables(
+    config: ReproductionConfig,
+    paper: RandomizedRun,
+    large: RandomizedRun | None,
+    goal: EvaluationBatch,
+    exact: Sequence[ExactSummary],
+) -> dict[str, str]:
+    """Every table file of the reproduction, name → text.
+
+    Tables 2–4 beside the paper's, the per-class summaries, goal bias and the exact mode, each
+    in CSV and Markdown.
+    """
+    files: dict[str, str] = {}
+
+    def side_by_side(key: str, attr: str, codes: Sequence[str], stats: Sequence[str]) -> None:
+        headers = ["class"] + [f"{s} (ours)" for s in stats] + [f"{s} (paper)" for s in stats]
+        rows = []
+        for c in codes:
+            ours = summary_stats(paper.pooled(attr, c))
+            rows.append([c, *[ours[s] for s in stats], *[PAPER[key][c][s] for s in stats]])
+        files[f"{key}.csv"] = csv_table(headers, rows)
+        files[f"{key}.md"] = markdown_table(headers, rows)
+
+    side_by_side("table2_entropy", "entropy_change", ["A1", "A2"], ["mean", "std", "q1", "q3"])
+    side_by_side("table3_regret", "regret", ["A1", "A2"], ["mean", "std", "q1", "q3"])
+    side_by_side("table4_regret", "regret", ["A3", "B2", "B3"], ["mean", "std", "max", "min"])
+
+    stat_names = ["n", "mean", "std", "median", "q1", "q3", "min", "max"]
+    headers = ["run", "scope", "measure", "class", *stat_names]
+    rows: list[list[Any]] = []
+    for run_name, run in (("paper", paper), ("large", large)):
+        if run is None:
+            continue
+        for attr in ("entropy_change", "regret"):
+            for c in CLASS_NAMES:
+                rows.append(
+                    [run_name, "pooled", attr, c, *summary_stats(run.pooled(attr, c)).values()]
+                )
+                for setup, res in zip(run.setups, run.results, strict=True):
+                    st = summary_stats(getattr(res, attr)[res.where(c)])
+                    rows.append([run_name, setup.name, attr, c, *st.values()])
+                # The paper's formula (Section 4.3): the j-th tuple of each world averaged over
+                # the worlds (the j-th tuples of different worlds are unrelated draws).
+                per_world = [getattr(r, attr)[r.where(c)] for r in run.results]
+                m = min(len(p) for p in per_world)
+                avg = np.mean(np.stack([p[:m] for p in per_world]), axis=0)
+                rows.append(
+                    [
+                        run_name,
+                        "world-averaged (paper's formula)",
+                        attr,
+                        c,
+                        *summary_stats(avg).values(),
+                    ]
+                )
+    files["classes.csv"] = csv_table(headers, rows)
+    files["classes.md"] = markdown_table(headers, rows)
+
+    g_headers = ["quantity", "ours", "paper"]
+    g_rows = [
+        ["class", str(goal.classification.classes()[0]), "B2"],
+        ["entropy change", float(goal.entropy_change[0]), PAPER["goal_bias"]["entropy_change"]],
+        ["regret", float(goal.regret[0]), PAPER["goal_bias"]["regret"]],
+        ["|C_R|", int(goal.robot[0].sum()), "—"],
+        ["|C_H|", int(goal.human[0].sum()), "—"],
+    ]
+    files["goal_bias.csv"] = csv_table(g_headers, g_rows)
+    files["goal_bias.md"] = markdown_table(g_headers, g_rows)
+
+    if exact:
+        e_headers = [
+            "world", "n", "pairs", "class", "count", "mean entropy change", "mean regret",
+            "c_H worst in C_R",
+        ]  # fmt: skip
+        e_rows = []
+        for ex in exact:
+            for c in [*CLASS_NAMES, "EXACT"]:
+                e_rows.append(
+                    [ex.world, ex.n, ex.pairs, c, ex.counts[c], ex.mean_entropy_change[c],
+                     ex.mean_regret[c], ex.worst_by_class[c]]
+                )  # fmt: skip
+        files["exact.csv"] = csv_table(e_headers, e_rows)
+        files["exact.md"] = markdown_table(e_headers, e_rows)
+    return files
+
+
+# --------------------------------------------------------------------------------------------
+# claims
