@@ -10,26 +10,70 @@ the proofs and the package form two oracles for the same definitions.
 from __future__ import annotations
 
 import itertools
+import re
 from collections.abc import Callable, Hashable, Iterable, Iterator, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cache
 
 import sympy as sp
 
 __all__ = [
+    "EVIDENCE_KINDS",
     "Check",
     "check_equal",
     "check_nonnegative",
     "check_true",
     "classify",
+    "evidence_kind",
+    "labelled",
     "location",
     "nonempty_subsets",
     "nonnegative_certificate",
     "optimal_human_choice",
     "relation",
     "report",
+    "skipped",
     "weak_orderings",
 ]
+
+
+EVIDENCE_KINDS: tuple[str, ...] = (
+    "proved for all sizes",
+    "checked exhaustively within",
+    "instance certificate",
+    "skipped",
+)
+"""The kinds of evidence a `Check` can carry, strongest first (see `evidence_kind`).
+
+* ``"proved for all sizes (<how>)"``: a proof that covers every finite size (a Coq theorem, or
+  a symbolic identity whose symbols stand for whole sets);
+* ``"checked exhaustively within <bounds>"``: every case (or every value, symbolically) up to
+  the stated sizes;
+* ``"instance certificate"`` (optionally ``"(<what>)"``): exact on given examples or worlds;
+* ``"skipped (<why>)"``: not run (a tool is missing); neither a pass nor a failure.
+"""
+
+_EVIDENCE_PATTERNS: dict[str, re.Pattern[str]] = {
+    "proved for all sizes": re.compile(r"proved for all sizes \(.+\)"),
+    "checked exhaustively within": re.compile(r"checked exhaustively within \S.*"),
+    "instance certificate": re.compile(r"instance certificate( \(.+\))?"),
+    "skipped": re.compile(r"skipped \(.+\)"),
+}
+
+
+def evidence_kind(evidence: str) -> str | None:
+    """The kind of an evidence label (one of `EVIDENCE_KINDS`), or ``None`` if it is not valid.
+
+    Example:
+        >>> evidence_kind("checked exhaustively within n ≤ 4")
+        'checked exhaustively within'
+        >>> evidence_kind("looks fine") is None
+        True
+    """
+    for kind, pattern in _EVIDENCE_PATTERNS.items():
+        if pattern.fullmatch(evidence):
+            return kind
+    return None
 
 
 @dataclass(frozen=True)
@@ -39,14 +83,72 @@ class Check:
     Attributes:
         name: What is established, in one line.
         method: How it is established (e.g. "sympy cancel", "enumeration").
-        passed: Whether the check succeeded.
+        passed: Whether the check succeeded (``False`` for a skipped check, see ``status``).
         detail: Evidence: the residual expression, the number of cases, a counterexample.
+        evidence: How far the result is established, one of the `EVIDENCE_KINDS` with its
+            parenthesis or bounds, e.g. ``"checked exhaustively within n ≤ 4"``. Empty means
+            unlabelled; `labelled` attaches the label, and every module's ``verify()`` labels
+            all of its checks.
     """
 
     name: str
     method: str
     passed: bool
     detail: str
+    evidence: str = ""
+
+    @property
+    def skipped(self) -> bool:
+        """True when the check was not run (its evidence is ``"skipped (...)"``)."""
+        return evidence_kind(self.evidence) == "skipped"
+
+    @property
+    def status(self) -> str:
+        """``"PASSED"``, ``"FAILED"`` or ``"SKIPPED"``; a skip is neither a pass nor a failure."""
+        if self.skipped:
+            return "SKIPPED"
+        return "PASSED" if self.passed else "FAILED"
+
+
+def skipped(name: str, method: str, why: str) -> Check:
+    """A `Check` that was not run, because ``why`` (e.g. "coqc not found on PATH")."""
+    return Check(name, method, False, f"not run: {why}", f"skipped ({why})")
+
+
+def labelled(evidence: str, check: Callable[[], Check]) -> Check:
+    """Run ``check()`` and attach ``evidence``; an exception becomes a FAILED `Check`.
+
+    A proof step that raises (a NaN comparison, a sympy ``PolynomialError``, a broken import)
+    is reported as failed, with the exception's one-line message, instead of aborting the
+    whole run.
+
+    Args:
+        evidence: The evidence label (validated by `evidence_kind`).
+        check: A zero-argument function returning a `Check`.
+
+    Returns:
+        The check with its ``evidence`` set (an already "skipped" label is kept).
+
+    Raises:
+        ValueError: If ``evidence`` is not a valid label (a programming error).
+    """
+    if evidence_kind(evidence) is None:
+        raise ValueError(f"evidence={evidence!r} is not a valid evidence label")
+    name = (check.__doc__ or getattr(check, "__name__", "check")).strip().splitlines()[0]
+    try:
+        result = check()
+    except Exception as exc:
+        message = (str(exc).strip().splitlines() or [""])[0]
+        return Check(
+            name,
+            getattr(check, "__name__", "check"),
+            False,
+            f"raised {type(exc).__name__}: {message}",
+            evidence,
+        )
+    if result.skipped:
+        return result
+    return replace(result, evidence=evidence)
 
 
 # --------------------------------------------------------------------------------------------
@@ -153,15 +255,20 @@ def report(result: str, method: str, checks: Sequence[Check]) -> int:
         checks: The outcome of its ``verify()``.
 
     Returns:
-        ``0`` when every check passed, ``1`` otherwise.
+        ``0`` when no check failed (skipped checks are not failures), ``1`` otherwise.
     """
     print(f"{result}\n  method: {method}")
     for check in checks:
-        mark = "PASS" if check.passed else "FAIL"
+        mark = {"PASSED": "PASS", "FAILED": "FAIL", "SKIPPED": "SKIP"}[check.status]
         print(f"  [{mark}] {check.name}\n         ({check.method}) {check.detail}")
-    failed = [c for c in checks if not c.passed]
+        if check.evidence:
+            print(f"         evidence: {check.evidence}")
+    failed = [c for c in checks if c.status == "FAILED"]
+    n_skipped = sum(c.skipped for c in checks)
     verdict = "ESTABLISHED" if not failed else f"NOT ESTABLISHED ({len(failed)} failed)"
-    print(f"  {len(checks) - len(failed)}/{len(checks)} checks passed: {verdict}")
+    if n_skipped:
+        verdict += f", {n_skipped} skipped"
+    print(f"  {len(checks) - len(failed) - n_skipped}/{len(checks)} checks passed: {verdict}")
     return 0 if not failed else 1
 
 

@@ -7,14 +7,14 @@ Run: ``python -m csmisspec_theory.proofs.proof_antisymmetry`` (or ``pytest proof
 from __future__ import annotations
 
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import sympy as sp
 
 try:
-    from ._common import Check, check_equal, check_true, report
+    from ._common import Check, check_equal, check_true, labelled, report
 except ImportError:  # run as a script: python proofs/proof_antisymmetry.py
-    from _common import Check, check_equal, check_true, report  # type: ignore[no-redef]
+    from _common import Check, check_equal, check_true, labelled, report  # type: ignore[no-redef]
 
 RESULT = "Regret, entropy change and every f(C_x,c) − f(C_y,c) are anti-symmetric under a swap"
 METHOD = "symbolic Boltzmann posteriors (sympy), expand to exactly 0; exact witness when c differs"
@@ -131,14 +131,27 @@ def check_condition_needed() -> Check:
     )
 
 
+EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
+    (
+        check_regret,
+        "checked exhaustively within K = 3, d = 2, |C_x| = 4, |C_y| = 3 (symbolic, any g)",
+    ),
+    (
+        check_entropy,
+        "checked exhaustively within K = 3, |C_x| = 4, |C_y| = 3 (symbolic values)",
+    ),
+    (
+        check_generic_measure,
+        "proved for all sizes (sympy: C_x, C_y, c are symbols and f is an undefined function)",
+    ),
+    (check_condition_needed, "instance certificate (one exact witness, β = ln 2)"),
+)
+"""Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
+
+
 def verify() -> list[Check]:
-    """Run every check of this module."""
-    return [
-        check_regret(),
-        check_entropy(),
-        check_generic_measure(),
-        check_condition_needed(),
-    ]
+    """Run every check of this module; a check that raises is reported as failed."""
+    return [labelled(evidence, check) for check, evidence in EVIDENCE]
 
 
 def test_regret_antisymmetric() -> None:

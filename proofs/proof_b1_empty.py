@@ -9,13 +9,14 @@ from __future__ import annotations
 import itertools
 import sys
 from collections import Counter
+from collections.abc import Callable
 
 import sympy as sp
 
 try:
-    from ._common import Check, all_tuples, check_true, classify, report
+    from ._common import Check, all_tuples, check_true, classify, labelled, report
 except ImportError:  # run as a script: python proofs/proof_b1_empty.py
-    from _common import Check, all_tuples, check_true, classify, report  # type: ignore[no-redef]
+    from _common import Check, all_tuples, check_true, classify, labelled, report  # type: ignore[no-redef]
 
 RESULT = "B1 is empty: no tuple with C_R ⊊ C_H has its optimum only in C_R \\ C_H"
 METHOD = "sympy SAT (propositional), Venn-region enumeration (all universes), finite models n ≤ 4"
@@ -114,9 +115,23 @@ def check_finite_models() -> Check:
     )
 
 
+EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
+    (check_sat, "checked exhaustively within universes of n ≤ 6 elements (propositional SAT)"),
+    (
+        check_venn_regions,
+        "proved for all sizes (2³ × 2³ Venn-region patterns; the reduction is argued in the .md)",
+    ),
+    (
+        check_finite_models,
+        "checked exhaustively within universes of n ≤ 4 elements (all weak orderings × set pairs)",
+    ),
+)
+"""Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
+
+
 def verify() -> list[Check]:
-    """Run every check of this module."""
-    return [check_sat(), check_venn_regions(), check_finite_models()]
+    """Run every check of this module; a check that raises is reported as failed."""
+    return [labelled(evidence, check) for check, evidence in EVIDENCE]
 
 
 def test_sat() -> None:

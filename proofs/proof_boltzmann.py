@@ -7,18 +7,19 @@ Run: ``python -m csmisspec_theory.proofs.proof_boltzmann`` (or ``pytest proofs``
 from __future__ import annotations
 
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import sympy as sp
 
 try:
-    from ._common import Check, check_equal, check_nonnegative, check_true, report
+    from ._common import Check, check_equal, check_nonnegative, check_true, labelled, report
 except ImportError:  # run as a script: python proofs/proof_boltzmann.py
     from _common import (  # type: ignore[no-redef]
         Check,
         check_equal,
         check_nonnegative,
         check_true,
+        labelled,
         report,
     )
 
@@ -199,18 +200,37 @@ def check_copies_monotone() -> Check:
     )
 
 
+EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
+    (check_shift_invariance, "checked exhaustively within |C| = 2..5 (symbolic rewards, β, shift)"),
+    (
+        check_posterior_shift_invariance,
+        "checked exhaustively within K = 3, |C| = 3 (symbolic rewards, shifts, prior)",
+    ),
+    (check_log_odds, "checked exhaustively within |C| = 2..5 (symbolic rewards and β)"),
+    (check_two_choice_logistic, "checked exhaustively within |C| = 2 (symbolic rewards and β)"),
+    (
+        check_beta_zero_limit,
+        "checked exhaustively within |C| = 2..4 (symbolic rewards, sympy limit)",
+    ),
+    (
+        check_beta_infinity_limit,
+        "instance certificate (5 exact reward vectors and one symbolic gap pattern)",
+    ),
+    (
+        check_copy_lowers_chosen,
+        "checked exhaustively within |C| = 2..5 (symbolic positive weights)",
+    ),
+    (
+        check_copies_monotone,
+        "proved for all sizes (the rest of C is one positive symbol, k a positive real)",
+    ),
+)
+"""Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
+
+
 def verify() -> list[Check]:
-    """Run every check of this module."""
-    return [
-        check_shift_invariance(),
-        check_posterior_shift_invariance(),
-        check_log_odds(),
-        check_two_choice_logistic(),
-        check_beta_zero_limit(),
-        check_beta_infinity_limit(),
-        check_copy_lowers_chosen(),
-        check_copies_monotone(),
-    ]
+    """Run every check of this module; a check that raises is reported as failed."""
+    return [labelled(evidence, check) for check, evidence in EVIDENCE]
 
 
 def test_shift_invariance() -> None:

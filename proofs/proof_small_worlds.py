@@ -16,7 +16,7 @@ import itertools
 import math
 import sys
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import cache
@@ -25,15 +25,17 @@ import mpmath
 import numpy as np
 import sympy as sp
 
-from csmisspec_theory.gridworld import Gridworld, evaluate_pairs, master_choice_set
-from csmisspec_theory.inference import Prior
-from csmisspec_theory.sampling import sample_tuples, swap
+from csmisspec_theory.core.inference import Prior
+from csmisspec_theory.core.sampling import sample_tuples, swap
+from csmisspec_theory.feedback import evaluate_pairs
+from csmisspec_theory.worlds.gridworld import Gridworld, master_choice_set
 
 try:
     from ._common import (
         Check,
         check_true,
         classify,
+        labelled,
         nonempty_subsets,
         optimal_human_choice,
         report,
@@ -43,6 +45,7 @@ except ImportError:  # run as a script: python proofs/proof_small_worlds.py
         Check,
         check_true,
         classify,
+        labelled,
         nonempty_subsets,
         optimal_human_choice,
         report,
@@ -779,20 +782,24 @@ def check_package_agreement() -> Check:
     )
 
 
+EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
+    (check_exact_inputs, "instance certificate (three tiny worlds)"),
+    (check_sign_procedure, "instance certificate (three tiny worlds)"),
+    (check_master_set, "instance certificate (three tiny worlds)"),
+    (check_posterior_forms, "instance certificate (three tiny worlds)"),
+    (check_swap_closed, "instance certificate (three tiny worlds)"),
+    (check_identity_any_planner, "instance certificate (three tiny worlds)"),
+    (check_zero_expected_regret, "instance certificate (three tiny worlds)"),
+    (check_zero_expected_regret_a3, "instance certificate (three tiny worlds)"),
+    (check_sampled_support, "instance certificate (three tiny worlds)"),
+    (check_package_agreement, "instance certificate (three tiny worlds)"),
+)
+"""Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
+
+
 def verify() -> list[Check]:
-    """Run every check of this module."""
-    return [
-        check_exact_inputs(),
-        check_sign_procedure(),
-        check_master_set(),
-        check_posterior_forms(),
-        check_swap_closed(),
-        check_identity_any_planner(),
-        check_zero_expected_regret(),
-        check_zero_expected_regret_a3(),
-        check_sampled_support(),
-        check_package_agreement(),
-    ]
+    """Run every check of this module; a check that raises is reported as failed."""
+    return [labelled(evidence, check) for check, evidence in EVIDENCE]
 
 
 def test_exact_inputs() -> None:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import itertools
 import sys
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from functools import cache
 
 import sympy as sp
@@ -22,6 +22,7 @@ try:
         check_nonnegative,
         check_true,
         classify,
+        labelled,
         nonempty_subsets,
         optimal_human_choice,
         report,
@@ -35,6 +36,7 @@ except ImportError:  # run as a script: python proofs/proof_worst_case.py
         check_nonnegative,
         check_true,
         classify,
+        labelled,
         nonempty_subsets,
         optimal_human_choice,
         report,
@@ -279,18 +281,37 @@ def check_infinite_beta_enumeration() -> Check:
     )
 
 
+EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
+    (
+        check_c7_strict,
+        "checked exhaustively within universes of n ≤ 4 elements (all weak orderings × set pairs)",
+    ),
+    (
+        check_c7_weak,
+        "checked exhaustively within universes of n ≤ 4 elements (all weak orderings × set pairs)",
+    ),
+    (check_at_most_uniform, "checked exhaustively within |C_R| = 2..5 (symbolic β-certificates)"),
+    (check_exponential_bound, "checked exhaustively within |C_R| = 2..5 (symbolic β-certificates)"),
+    (
+        check_decreasing_in_beta,
+        "checked exhaustively within |C_R| = 2..5 (symbolic β-certificates)",
+    ),
+    (
+        check_correct_set_at_least_uniform,
+        "checked exhaustively within |C_H| = 2..5 (symbolic β-certificates)",
+    ),
+    (check_example_limits, "instance certificate (one B3 example, β → ∞)"),
+    (
+        check_infinite_beta_enumeration,
+        "checked exhaustively within universes of n ≤ 3 elements, K = 2, β = ∞",
+    ),
+)
+"""Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
+
+
 def verify() -> list[Check]:
-    """Run every check of this module."""
-    return [
-        check_c7_strict(),
-        check_c7_weak(),
-        check_at_most_uniform(),
-        check_exponential_bound(),
-        check_decreasing_in_beta(),
-        check_correct_set_at_least_uniform(),
-        check_example_limits(),
-        check_infinite_beta_enumeration(),
-    ]
+    """Run every check of this module; a check that raises is reported as failed."""
+    return [labelled(evidence, check) for check, evidence in EVIDENCE]
 
 
 def test_c7_strict() -> None:

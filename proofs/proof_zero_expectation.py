@@ -21,6 +21,7 @@ try:
         check_equal,
         check_true,
         classify,
+        labelled,
         nonempty_subsets,
         optimal_human_choice,
         report,
@@ -32,6 +33,7 @@ except ImportError:  # run as a script: python proofs/proof_zero_expectation.py
         check_equal,
         check_true,
         classify,
+        labelled,
         nonempty_subsets,
         optimal_human_choice,
         report,
@@ -510,22 +512,47 @@ def check_model_boltzmann_counterexample() -> Check:
     )
 
 
+EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
+    (
+        check_theorem_symbolic,
+        "checked exhaustively within supports of n = 2..6 sets (symbolic D_ij = D_ji and R_i)",
+    ),
+    (
+        check_theorem_needs_condition,
+        "instance certificate (non-zero numerator polynomials, n = 2..6)",
+    ),
+    (
+        check_c9_sat,
+        "checked exhaustively within universes of n ≤ 4 (SAT, all weak orderings, tol = 0)",
+    ),
+    (check_c9_sat_order_needed, "instance certificate (SAT model, n = 2)"),
+    (
+        check_c9_enumeration,
+        "checked exhaustively within universes of n ≤ 5 elements (enumeration, tol = 0)",
+    ),
+    (
+        check_swap_closed_codes,
+        "checked exhaustively within universes of n ≤ 5 elements (enumeration, tol = 0)",
+    ),
+    (
+        check_swap_map,
+        "checked exhaustively within universes of n ≤ 5 elements (enumeration, tol = 0)",
+    ),
+    (
+        check_enumeration_order_needed,
+        "instance certificate (counterexamples found by enumeration, n = 3)",
+    ),
+    (check_model_zero_expectation, "instance certificate (one exact RRiC model, β = ln 2)"),
+    (check_model_order_counterexample, "instance certificate (one exact RRiC model, β = ln 2)"),
+    (check_boltzmann_identity, "instance certificate (one exact RRiC model)"),
+    (check_model_boltzmann_counterexample, "instance certificate (one exact RRiC model, β = ln 2)"),
+)
+"""Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
+
+
 def verify() -> list[Check]:
-    """Run every check of this module."""
-    return [
-        check_theorem_symbolic(),
-        check_theorem_needs_condition(),
-        check_c9_sat(),
-        check_c9_sat_order_needed(),
-        check_c9_enumeration(),
-        check_swap_closed_codes(),
-        check_swap_map(),
-        check_enumeration_order_needed(),
-        check_model_zero_expectation(),
-        check_model_order_counterexample(),
-        check_boltzmann_identity(),
-        check_model_boltzmann_counterexample(),
-    ]
+    """Run every check of this module; a check that raises is reported as failed."""
+    return [labelled(evidence, check) for check, evidence in EVIDENCE]
 
 
 def test_theorem_symbolic() -> None:
