@@ -14,13 +14,7 @@ numpy alone.
 
 from __future__ import annotations
 
-from importlib import metadata as _metadata
 from typing import TYPE_CHECKING, Any
-
-try:
-    __version__ = _metadata.version("csmisspec-theory")
-except _metadata.PackageNotFoundError:  # pragma: no cover - running from an uninstalled tree
-    __version__ = "0+unknown"
 
 from csmisspec_theory.core.choices import (
     PAPER_CLASSES,
@@ -92,6 +86,7 @@ from csmisspec_theory.feedback import (
 )
 from csmisspec_theory.models import BoltzmannRobot, OptimalHuman
 from csmisspec_theory.validation import TIE_TOL
+from csmisspec_theory.version import __version__
 from csmisspec_theory.worlds.gridworld import (
     ACTION_NAMES,
     ACTIONS,

@@ -6,16 +6,20 @@ line ``Error: …`` and exits with a non-zero status; no traceback.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
+import math
 import sys
+import typing
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
 import click
 
-from csmisspec_theory import __version__
 from csmisspec_theory.errors import CsMisspecError, describe_os_error
+from csmisspec_theory.reproduction.config import ReproductionConfig
+from csmisspec_theory.version import __version__
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -85,6 +89,55 @@ def demo() -> None:
     )
 
 
+class _Real(click.ParamType):  # type: ignore[type-arg]
+    """A real number option (``inf`` allowed, as for β)."""
+
+    name = "number"
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> Any:
+        try:
+            return float(value)
+        except (TypeError, ValueError):
+            self.fail(f"must be a real number, got {value!r}", param, ctx)
+
+
+def config_options(cls: type[Any]) -> Callable[[F], F]:
+    """Click options derived from a configuration dataclass's fields (one home for defaults).
+
+    Each field becomes ``--name-with-dashes``, typed from its annotation (an integer range from
+    the field's ``min``/``max`` metadata, a choice for a ``Literal``, a flag pair for a boolean),
+    with the field's default and its ``help`` metadata; unset options are ``None``, so a caller
+    can tell an option given on the command line from a default.
+    """
+    hints = typing.get_type_hints(cls)
+
+    def decorate(func: F) -> F:
+        for f in reversed(dataclasses.fields(cls)):
+            hint = hints[f.name]
+            args = typing.get_args(hint)
+            name = "--" + f.name.replace("_", "-")
+            shown = "inf" if isinstance(f.default, float) and math.isinf(f.default) else f.default
+            text = f.metadata.get("help", "")
+            if f.default is not None:
+                text += f" [default: {str(shown).lower() if isinstance(shown, bool) else shown}]"
+            kind: Any
+            if hint is bool:
+                func = click.option(f"{name}/--no-{name[2:]}", f.name, default=None, help=text)(
+                    func
+                )
+                continue
+            if typing.get_origin(hint) is typing.Literal:
+                kind = click.Choice([str(a) for a in args])
+            elif hint is float:
+                kind = _Real()
+            else:  # int or int | None
+                kind = click.IntRange(f.metadata.get("min"), f.metadata.get("max"))
+            func = click.option(name, f.name, type=kind, default=None, help=text)(func)
+        return func
+
+    return decorate
+
+
 @main.command()
 @click.option(
     "--out",
@@ -94,88 +147,27 @@ def demo() -> None:
     show_default=True,
     help="Output folder (created; files of the same names are replaced).",
 )
-@click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True)
-@click.option(
-    "--tuples-per-class",
-    type=click.IntRange(min=1),
-    default=6,
-    show_default=True,
-    help="Tuples of each class per world in the paper run (the paper: 6).",
-)
-@click.option(
-    "--samples",
-    type=click.IntRange(min=0),
-    default=1000,
-    show_default=True,
-    help="Tuples of each class in the large run that decides C4-C6 (0: skip).",
-)
-@click.option("--beta", type=float, default=1.0, show_default=True, help="Rationality β.")
-@click.option(
-    "--k",
-    "k",
-    type=click.IntRange(min=2),
-    default=72,
-    show_default=True,
-    help="Points of the prior circle.",
-)
-@click.option(
-    "--w-goal", type=float, default=2.0, show_default=True, help="The prior's goal weight."
-)
-@click.option(
-    "--theta-star-index",
-    type=click.IntRange(min=0),
-    default=None,
-    help="Index of θ* in the prior circle (default: the point nearest 225°).",
-)
-@click.option(
-    "--a2-mode",
-    type=click.Choice(["mirror", "independent"]),
-    default="mirror",
-    show_default=True,
-    help="A2 tuples as swaps of A1 (the paper) or drawn apart.",
-)
-@click.option(
-    "--a3-mode",
-    type=click.Choice(["independent", "symmetric"]),
-    default="independent",
-    show_default=True,
-    help="A3 tuples of the tables drawn freely, or in swap-closed halves (C9 always is).",
-)
-@click.option(
-    "--exact-n",
-    type=click.IntRange(0, 12),
-    default=8,
-    show_default=True,
-    help="Master elements enumerated exhaustively per world (0: skip).",
-)
-@click.option("--no-figures", is_flag=True, help="Skip the figures.")
+@config_options(ReproductionConfig)
 @click.option(
     "--smoke",
     is_flag=True,
     help="A seconds-long preset (K = 24, 40 samples, n = 6); options given explicitly still apply.",
 )
-@click.pass_context
 @_user_errors
-def reproduce(ctx: click.Context, /, out: str, smoke: bool, **options: Any) -> None:
-    """Reproduce every table, figure and claim of the paper into OUT (open summary.md first)."""
-    from dataclasses import asdict
+def reproduce(out: str, smoke: bool, **options: Any) -> None:
+    """Reproduce every table, figure and claim of the paper into the --out folder.
 
+    Open summary.md there first.
+    """
     from rich.console import Console
 
-    from csmisspec_theory.reproduction import ReproductionConfig
     from csmisspec_theory.reproduction import reproduce as run
 
     if not out.strip():
         raise click.BadParameter("the output folder must not be empty", param_hint="--out")
-    base = asdict(ReproductionConfig.smoke() if smoke else ReproductionConfig())
-    renamed = {"no_figures": "figures"}
-    for name, value in options.items():
-        source = ctx.get_parameter_source(name)
-        if smoke and source is not click.core.ParameterSource.COMMANDLINE:
-            continue  # the smoke preset's value
-        key = renamed.get(name, name)
-        base[key] = (not value) if name == "no_figures" else value
-    config = ReproductionConfig(**base)
+    base = ReproductionConfig.smoke() if smoke else ReproductionConfig()
+    given = {name: value for name, value in options.items() if value is not None}
+    config = dataclasses.replace(base, **given)
     console = Console(stderr=True)
     result = run(config, out, progress=console.is_terminal)
     held = [cid for cid, c in result.claims.items() if c["holds"] is True]
@@ -191,33 +183,63 @@ def reproduce(ctx: click.Context, /, out: str, smoke: bool, **options: Any) -> N
 
 
 @main.command()
+@click.option(
+    "--require-all", is_flag=True, help="Treat skipped checks (coqc or z3 missing) as failures."
+)
 @_user_errors
-def verify() -> None:
-    """Run every machine-checked proof in proofs/ and print a summary table."""
+def verify(require_all: bool) -> None:
+    """Run every machine-checked proof in proofs/; print each check with its evidence."""
     import importlib
 
     from rich.console import Console
     from rich.table import Table
 
+    from csmisspec_theory.errors import require
+
+    require("sympy", "proofs", "the proofs")
     # proofs/ ships as csmisspec_theory.proofs (pyproject maps the folder), outside the
     # package's source tree, hence the dynamic import.
     proofs = importlib.import_module("csmisspec_theory.proofs")
-    checks = proofs.run_all()
-    table = Table(title="Machine-checked results (proofs/)")
-    table.add_column("result")
-    table.add_column("method")
-    table.add_column("status")
-    for c in checks:
-        table.add_row(
-            c.name, c.method, "[green]proved[/green]" if c.passed else "[red]FAILED[/red]"
-        )
-    Console().print(table)
-    bad = [c for c in checks if not c.passed]
+    rep = proofs.report()
+    style = {
+        "PASSED": "[green]proved[/green]",
+        "FAILED": "[red]FAILED[/red]",
+        "SKIPPED": "[yellow]skipped[/yellow]",
+    }
+    console = Console()
+    modules = Table(title="Machine-checked results (proofs/)")
+    for col in ("module", "result", "method", "status"):
+        modules.add_column(col)
+    for m in rep.modules:
+        modules.add_row(m.module, m.result, m.method, style[m.status])
+    console.print(modules)
+    checks = Table(title="Checks and how far each goes")
+    for col in ("module", "check", "evidence", "status"):
+        checks.add_column(col)
+    for m in rep.modules:
+        for name, evidence, status in m.checks:
+            checks.add_row(m.module, name, evidence, style[status])
+    console.print(checks)
+    kinds = Table(title="Evidence")
+    kinds.add_column("kind")
+    for s in ("PASSED", "FAILED", "SKIPPED"):
+        kinds.add_column(s.lower(), justify="right")
+    for kind, counts in rep.by_evidence.items():
+        kinds.add_row(kind, *(str(counts.get(s, 0)) for s in ("PASSED", "FAILED", "SKIPPED")))
+    console.print(kinds)
+    total = sum(len(m.checks) for m in rep.modules)
+    bad = [
+        f"{m.module}: {n}"
+        for m in rep.modules
+        for n, _, s in m.checks
+        if s == "FAILED" or (require_all and s == "SKIPPED")
+    ]
     if bad:
         raise click.ClickException(
-            f"{len(bad)} of {len(checks)} checks failed: " + "; ".join(c.name for c in bad)
+            f"{len(bad)} of {total} checks failed or were skipped: " + "; ".join(bad)
         )
-    click.echo(f"All {len(checks)} checks passed.")
+    note = f" ({rep.skipped} skipped: coqc or z3 not installed)" if rep.skipped else ""
+    click.echo(f"{total - rep.skipped} of {total} checks passed, none failed{note}.")
 
 
 if __name__ == "__main__":  # pragma: no cover

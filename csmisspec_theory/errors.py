@@ -14,9 +14,11 @@ __all__ = [
     "ImpossibleRequestError",
     "InvalidArgumentError",
     "InvalidTypeError",
+    "MissingExtraError",
     "MissingRewardError",
     "UndefinedMeasureError",
     "describe_os_error",
+    "require",
 ]
 
 
@@ -62,6 +64,30 @@ class UndefinedMeasureError(CsMisspecError, ValueError):
     Raised when evaluating a DETECTABLE tuple: the human's choice is not in the robot's set, so
     the robot's belief ``B_R`` does not exist.
     """
+
+
+class MissingExtraError(CsMisspecError, ImportError):
+    """A feature needs an optional dependency that is not installed.
+
+    The message names the extra to install, e.g. ``pip install 'csmisspec-theory[figures]'``.
+    """
+
+
+def require(module: str, extra: str, feature: str) -> None:
+    """Import ``module`` or raise :class:`MissingExtraError` naming the ``extra`` to install.
+
+    Examples:
+        >>> require("numpy", "core", "arrays")
+    """
+    import importlib
+
+    try:
+        importlib.import_module(module)
+    except ImportError:
+        raise MissingExtraError(
+            f"{feature} need {module}, which is not installed: "
+            f"pip install 'csmisspec-theory[{extra}]'"
+        ) from None
 
 
 class ImpossibleRequestError(CsMisspecError, ValueError):

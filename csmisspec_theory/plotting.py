@@ -10,16 +10,20 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-import matplotlib
+from csmisspec_theory.errors import require
+
+require("matplotlib", "figures", "the figures")
+
+import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 
-import matplotlib.pyplot as plt
-import numpy as np
-import numpy.typing as npt
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import numpy.typing as npt  # noqa: E402
 
-from csmisspec_theory.core.choices import PAPER_CLASSES
-from csmisspec_theory.core.inference import Prior
+from csmisspec_theory.core.choices import PAPER_CLASSES  # noqa: E402
+from csmisspec_theory.core.inference import Prior  # noqa: E402
 
 if TYPE_CHECKING:
     from csmisspec_theory.reproduction.run import FigureData

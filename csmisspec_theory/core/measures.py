@@ -25,9 +25,11 @@ from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.validation import TIE_TOL, float_array
 
 __all__ = [
+    "BeliefPlanner",
     "ChoicePlanner",
     "PlanFunction",
     "Planner",
+    "belief_plan_returns",
     "choice_planner",
     "entropy_change",
     "plan_returns",
@@ -53,6 +55,21 @@ class Planner(Protocol):
             ``(plans, features)``: ``M`` plan objects and their feature vectors ``(M, d)``;
             the true return of a plan is ``θ*·φ(plan)``.
         """
+        ...
+
+
+@runtime_checkable
+class BeliefPlanner(Protocol):
+    """A planner that plans from whole beliefs, not only their means (e.g. risk-averse CVaR).
+
+    When a problem's planner has this method, the pipeline calls it with the beliefs instead of
+    calling :meth:`Planner.plan` with their mean parameters.
+    """
+
+    def plan_beliefs(
+        self, probs: FloatArray, thetas: FloatArray
+    ) -> tuple[Sequence[Any], FloatArray]:
+        """One plan per belief row of ``probs`` ``(Q, K)`` over the grid ``thetas`` ``(K, d)``."""
         ...
 
 
@@ -207,6 +224,24 @@ class ChoicePlanner:
         _, feats = self.plan(np.asarray(theta, dtype=np.float64).reshape(1, -1))
         chosen: FloatArray = feats[0]
         return chosen
+
+
+def belief_plan_returns(
+    planner: BeliefPlanner, probs: npt.ArrayLike, thetas: npt.ArrayLike, theta_star: npt.ArrayLike
+) -> tuple[list[Any], npt.NDArray[np.intp], FloatArray]:
+    """Like :func:`plan_returns`, for a planner of whole beliefs ``probs`` ``(Q, K)``.
+
+    The planner is called once, on the distinct belief rows.
+    """
+    p = float_array(probs, "probs", 2)
+    star = float_array(theta_star, "theta_star", 1)
+    if p.shape[0] == 0:
+        return [], np.zeros(0, dtype=np.intp), np.zeros(0)
+    distinct, inverse = np.unique(p, axis=0, return_inverse=True)
+    inverse = inverse.reshape(-1).astype(np.intp)
+    plans, plan_features = planner.plan_beliefs(distinct, float_array(thetas, "thetas", 2))
+    returns = linear_rewards(star[None, :], np.asarray(plan_features))[0]
+    return list(plans), inverse, returns[inverse]
 
 
 def choice_planner(options: npt.ArrayLike) -> ChoicePlanner:

@@ -8,7 +8,8 @@ A tuple ``⟨C_R, C_H⟩`` over a master set of choices is evaluated by one chai
 3. the **robot model** infers ``B_R = B(· | c_H, C_R)`` and the reference model
    ``B_H = B(· | c_H, C_H)`` (for instance :class:`~csmisspec_theory.models.robots.BoltzmannRobot`,
    the paper's Eq. 2);
-4. the **planner** (supplied by the world) maps each belief's mean parameters to a plan;
+4. the **planner** (supplied by the world) maps each belief's mean parameters to a plan (a
+   :class:`~csmisspec_theory.core.measures.BeliefPlanner` gets the whole belief instead);
 5. the **measures**: ``ΔH = H(B_H) − H(B_R)`` and regret ``θ*·φ(ξ*(θ̄_H)) − θ*·φ(ξ*(θ̄_R))``.
 
 A :class:`ChoiceProblem` holds what a feedback type contributes: the value matrix ``U`` of the
@@ -39,7 +40,12 @@ from csmisspec_theory.core.choices import (
     classify_masks,
 )
 from csmisspec_theory.core.inference import Belief, BeliefBatch, Prior, linear_rewards
-from csmisspec_theory.core.measures import Planner, plan_returns
+from csmisspec_theory.core.measures import (
+    BeliefPlanner,
+    Planner,
+    belief_plan_returns,
+    plan_returns,
+)
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
 from csmisspec_theory.validation import TIE_TOL, check_tol, float_array, readonly
 
@@ -95,7 +101,8 @@ class ChoiceProblem:
         true_values: ``v`` ``(n,)``: each element's value under ``θ*`` (the human's reward).
         prior: The prior over parameters.
         theta_star: The true parameters ``θ*`` ``(d,)``, which score the plans.
-        planner: The world's planner.
+        planner: The world's planner (a :class:`~csmisspec_theory.core.measures.Planner`, or a
+            :class:`~csmisspec_theory.core.measures.BeliefPlanner` that plans from beliefs).
         elements: The master elements themselves (trajectories, …), for per-tuple objects;
             ``None`` when only arrays are wanted.
     """
@@ -104,7 +111,7 @@ class ChoiceProblem:
     true_values: FloatArray
     prior: Prior
     theta_star: FloatArray
-    planner: Planner
+    planner: Planner | BeliefPlanner
     elements: Sequence[Any] | None = None
 
     def __post_init__(self) -> None:
@@ -136,7 +143,7 @@ class ChoiceProblem:
         features: npt.ArrayLike,
         prior: Prior,
         theta_star: npt.ArrayLike,
-        planner: Planner,
+        planner: Planner | BeliefPlanner,
         elements: Sequence[Any] | None = None,
     ) -> ChoiceProblem:
         """The problem of a θ-independent grounding with feature rows ``Φ`` ``(n, d)``."""
@@ -380,8 +387,13 @@ def evaluate(
         pr, er, mr, cr = _beliefs(infer_r, problem, r, choice)
         probs_u, ent_u, means_u = (np.concatenate(x) for x in ((ph, pr), (eh, er), (mh, mr)))
         case_of = np.concatenate([ch, cr + ph.shape[0]])
-    # Plans of the distinct cases' means only: the same distinct means as over every row.
-    plans, plan_u, ret_u = plan_returns(problem.planner, means_u, problem.theta_star)
+    # Plans of the distinct cases only: the same distinct means as over every row.
+    if isinstance(problem.planner, BeliefPlanner):
+        plans, plan_u, ret_u = belief_plan_returns(
+            problem.planner, probs_u, problem.prior.thetas, problem.theta_star
+        )
+    else:
+        plans, plan_u, ret_u = plan_returns(problem.planner, means_u, problem.theta_star)
     ent, means, ret, inverse = ent_u[case_of], means_u[case_of], ret_u[case_of], plan_u[case_of]
     probs_all = probs_u[case_of] if keep_probs else probs_u[:0]
     if keep_probs:

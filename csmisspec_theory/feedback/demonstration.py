@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import numbers
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -31,7 +30,7 @@ from csmisspec_theory.core.inference import Prior, linear_rewards
 from csmisspec_theory.core.pipeline import ChoiceProblem, EvaluationBatch, PairEvaluation, evaluate
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
-from csmisspec_theory.models import BoltzmannRobot, OptimalHuman
+from csmisspec_theory.models import BoltzmannRobot, GivenChoices, OptimalHuman
 from csmisspec_theory.validation import TIE_TOL
 from csmisspec_theory.worlds.gridworld.planning import Trajectory, planner_for
 from csmisspec_theory.worlds.gridworld.world import Gridworld, check_thetas
@@ -388,7 +387,7 @@ def evaluate_pair(
         problem,
         robot_mask,
         human_mask,
-        human_model=_Fixed(union.index(c_h)),
+        human_model=GivenChoices(union.index(c_h)),
         robot_model=BoltzmannRobot(beta),
         tol=EVALUATION_TOL,
     )
@@ -417,21 +416,6 @@ def _merged(robot: list[Trajectory], human: list[Trajectory]) -> list[Trajectory
         else:  # the shared elements come in different orders: no common order exists
             return robot + [t for t in human if t not in r_set]
     return out + robot[i:] + human[j:]
-
-
-@dataclass(frozen=True)
-class _Fixed:
-    """A human model that makes a given choice (the object classifier's, for one tuple)."""
-
-    index: int
-
-    def choose(
-        self,
-        values: npt.NDArray[np.float64],
-        robot: npt.NDArray[np.bool_],
-        human: npt.NDArray[np.bool_],
-    ) -> IntArray:
-        return np.full(robot.shape[0], self.index, dtype=np.intp)
 
 
 DEMONSTRATION = register_feedback(

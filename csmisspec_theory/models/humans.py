@@ -13,9 +13,10 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.choices import classify_masks
+from csmisspec_theory.errors import InvalidArgumentError
 from csmisspec_theory.validation import TIE_TOL, check_tol
 
-__all__ = ["OptimalHuman", "optimal_human_choices"]
+__all__ = ["GivenChoices", "OptimalHuman", "optimal_human_choices"]
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -53,3 +54,32 @@ class OptimalHuman:
     def choose(self, values: FloatArray, robot: BoolArray, human: BoolArray) -> IntArray:
         """The optimal choice of each tuple (:func:`optimal_human_choices`)."""
         return optimal_human_choices(values, robot, human, tol=self.tol)
+
+
+@dataclass(frozen=True)
+class GivenChoices:
+    """A human model that makes given choices: master indices, one per tuple (or one for all).
+
+    For feedback whose choice is known (an object classifier's choice, a sampled noisy choice,
+    each possible choice of a stochastic human in turn).
+
+    Attributes:
+        choices: One master index per tuple, or a single index used for every tuple.
+
+    Examples:
+        >>> GivenChoices((2, 0)).choose(np.zeros(3), np.ones((2, 3), bool), np.ones((2, 3), bool))
+        array([2, 0])
+    """
+
+    choices: tuple[int, ...] | int
+
+    def choose(self, values: FloatArray, robot: BoolArray, human: BoolArray) -> IntArray:
+        """The given choices (broadcast to every tuple when a single index is given)."""
+        if isinstance(self.choices, int):
+            return np.full(robot.shape[0], self.choices, dtype=np.intp)
+        out = np.asarray(self.choices, dtype=np.intp)
+        if out.shape != (robot.shape[0],):
+            raise InvalidArgumentError(
+                f"GivenChoices holds {out.size} choices for {robot.shape[0]} tuples"
+            )
+        return out

@@ -16,6 +16,7 @@ from csmisspec_theory.reproduction.claims import Claim
 from csmisspec_theory.reproduction.config import ReproductionConfig
 from csmisspec_theory.reproduction.formats import format_value, table_cell
 from csmisspec_theory.reproduction.setup import WorldSetup
+from csmisspec_theory.version import __version__
 
 __all__ = ["claims_json", "claims_markdown", "json_safe", "metadata", "summary_markdown"]
 
@@ -114,8 +115,6 @@ def metadata(
 
     Strict JSON: a non-finite number (``beta = inf``) is written as its string, ``"inf"``.
     """
-    from csmisspec_theory import __version__
-
     return {
         "package": "csmisspec-theory",
         "version": __version__,

@@ -38,6 +38,7 @@ from csmisspec_theory.core.choices import MisspecificationClass
 from csmisspec_theory.core.inference import Prior
 from csmisspec_theory.core.pipeline import EvaluationBatch
 from csmisspec_theory.core.sampling import sample_tuples
+from csmisspec_theory.errors import require
 from csmisspec_theory.reproduction.claims import ClaimInputs, decide_claims
 from csmisspec_theory.reproduction.config import ReproductionConfig, ReproductionResult
 from csmisspec_theory.reproduction.exact import exact_enumeration
@@ -131,6 +132,29 @@ def figure_data(
     return FigureData(paper, large, goal_setup, goal, prior, theta_star, w, i3, b2)
 
 
+class _NoProgress:
+    """The progress display's interface, doing nothing (no terminal, or rich not installed)."""
+
+    def add_task(self, description: str, total: int) -> int:
+        return 0
+
+    def update(self, task: int, *, advance: int, description: str) -> None:
+        return None
+
+
+@contextmanager
+def _progress(show: bool) -> Iterator[Any]:
+    """A rich progress bar when ``show`` (it needs the ``cli`` extra), else a silent stand-in."""
+    if not show:
+        yield _NoProgress()
+        return
+    require("rich", "cli", "progress bars")
+    from rich.progress import Progress
+
+    with Progress(transient=True) as bar:
+        yield bar
+
+
 @contextmanager
 def _staging(out: Path) -> Iterator[Path]:
     """A temporary folder beside ``out`` whose files are moved into ``out`` on success only."""
@@ -165,9 +189,10 @@ def reproduce(
     Returns:
         The :class:`~csmisspec_theory.reproduction.config.ReproductionResult`.
     """
-    from rich.progress import Progress
-
     from csmisspec_theory.worlds.gridworld import goal_bias_gridworld, paper_gridworlds
+
+    if config.figures:  # before any work: a missing extra must not cost a run
+        require("matplotlib", "figures", "the figures (figures=True)")
 
     timings: dict[str, float] = {}
     t_all = time.perf_counter()
@@ -181,7 +206,7 @@ def reproduce(
         large_per_world += 1
     stages = [s for s in STAGES if config.figures or s != "figures"]
 
-    with Progress(disable=not progress, transient=True) as bar, _staging(Path(out)) as tmp:
+    with _progress(progress) as bar, _staging(Path(out)) as tmp:
         task = bar.add_task(stages[0], total=len(stages))
         clock = [time.perf_counter()]
 

@@ -1,6 +1,7 @@
 """Hypothesis strategies for property-testing reward learners under choice-set misspecification.
 
-Import them in your own tests (this module needs ``hypothesis``, from the ``test`` extra)::
+Import them in your own tests (this module needs ``hypothesis``, from the ``strategies``
+extra: ``pip install 'csmisspec-theory[strategies]'``)::
 
     from hypothesis import given
     from csmisspec_theory import classify
@@ -18,7 +19,11 @@ filtered through the classifier, so they are an independent check of it.
 
 from __future__ import annotations
 
-from csmisspec_theory.strategies._formal import (
+from csmisspec_theory.errors import require
+
+require("hypothesis", "strategies", "the hypothesis strategies")
+
+from csmisspec_theory.strategies._formal import (  # noqa: E402
     ChoiceSetPair,
     choice_set_pairs,
     choice_sets,
@@ -26,7 +31,7 @@ from csmisspec_theory.strategies._formal import (
     priors,
     rewards,
 )
-from csmisspec_theory.strategies._grid import gridworlds, lava_grids, lava_values
+from csmisspec_theory.strategies._grid import gridworlds, lava_grids, lava_values  # noqa: E402
 
 __all__ = [
     "ChoiceSetPair",
