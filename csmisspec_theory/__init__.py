@@ -59,6 +59,7 @@ from csmisspec_theory.core.pipeline import (
     PairEvaluation,
     RobotModel,
     evaluate,
+    measure,
 )
 from csmisspec_theory.core.sampling import (
     enumerate_pairs,
@@ -84,7 +85,7 @@ from csmisspec_theory.feedback import (
     evaluate_pair,
     evaluate_pairs,
 )
-from csmisspec_theory.models import BoltzmannRobot, OptimalHuman
+from csmisspec_theory.models import BoltzmannRobot, GivenChoices, OptimalHuman
 from csmisspec_theory.validation import TIE_TOL
 from csmisspec_theory.version import __version__
 from csmisspec_theory.worlds.gridworld import (
@@ -150,6 +151,7 @@ __all__ = [
     "CsMisspecError",
     "EvaluationBatch",
     "FeedbackType",
+    "GivenChoices",
     "Gridworld",
     "GridworldPlanner",
     "HumanModel",
@@ -186,6 +188,7 @@ __all__ = [
     "enumerate_pairs",
     "evaluate",
     "evaluate_masks",
+    "measure",
     "evaluate_pair",
     "evaluate_pairs",
     "generate_lava",

@@ -36,6 +36,7 @@ __all__ = [
     "Relation",
     "Reward",
     "as_choice_set",
+    "classification_from_parts",
     "classify",
     "classify_masks",
     "optimal_choice",
@@ -633,13 +634,56 @@ def classify_masks(
     h_extra = (h & ~r).any(axis=1)
     meet = (r & h).any(axis=1)
     rel = np.where(equal, 0, np.where(~r_extra, 1, np.where(~h_extra, 2, np.where(meet, 3, 4))))
-    inside = r[rows, choice]
-    code = _CODE_TABLE[inside.astype(np.intp), rel, optimum]
+    return classification_from_parts(r[rows, choice], rel, optimum, choice, best, v_star)
+
+
+def classification_from_parts(
+    inside: npt.ArrayLike,
+    relation: npt.ArrayLike,
+    optimum: npt.ArrayLike,
+    human_choice: npt.ArrayLike,
+    best: npt.ArrayLike,
+    v_star: npt.ArrayLike,
+) -> MaskClassification:
+    """The classification of tuples from its ingredients (SPEC §2.2), for sets given implicitly.
+
+    :func:`classify_masks` computes the ingredients from membership masks; a feedback type whose
+    sets are implicit (a correction tube) computes them its own way (membership of ``c_H`` in
+    ``C_R``, the relation from exact counts, where the optimum lies by a max DP) and gets the
+    same codes from the one table of Table 1.
+
+    Args:
+        inside: Whether ``c_H ∈ C_R``, ``(P,)`` bool.
+        relation: Integer relation codes into :data:`RELATIONS`, ``(P,)``.
+        optimum: Integer location codes into :data:`LOCATIONS`, ``(P,)``.
+        human_choice: The human's choice per tuple, ``(P,)`` (any integer labels).
+        best: One optimal element per tuple, ``(P,)`` (likewise).
+        v_star: The optimal value per tuple, ``(P,)``.
+
+    Raises:
+        InvalidArgumentError: For an impossible combination (``B1``, or a disjoint tuple whose
+            human choice is in ``C_R``).
+
+    Examples:
+        >>> out = classification_from_parts([True], [2], [1], [0], [1], [3.0])
+        >>> str(out.classes()[0])
+        'B2'
+    """
+    ins = np.asarray(inside, dtype=bool)
+    rel = np.asarray(relation, dtype=np.intp)
+    opt = np.asarray(optimum, dtype=np.intp)
+    code = _CODE_TABLE[ins.astype(np.intp), rel, opt]
+    if np.any(code < 0):
+        bad = int(np.flatnonzero(code < 0)[0])
+        raise InvalidArgumentError(
+            f"tuple {bad}: no class has c_H in C_R with relation {RELATIONS[rel[bad]]} and the "
+            f"optimum {LOCATIONS[opt[bad]]} (B1 cannot occur)"
+        )
     return MaskClassification(
         code=code,
-        human_choice=choice.astype(np.intp),
+        human_choice=np.asarray(human_choice).astype(np.intp),
         relation=rel.astype(np.int8),
-        optimum=optimum.astype(np.int8),
-        best=best.astype(np.intp),
-        v_star=v_star,
+        optimum=opt.astype(np.int8),
+        best=np.asarray(best).astype(np.intp),
+        v_star=np.asarray(v_star, dtype=np.float64),
     )

@@ -57,6 +57,7 @@ __all__ = [
     "Planner",
     "RobotModel",
     "evaluate",
+    "measure",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -377,7 +378,6 @@ def evaluate(
             f"pairs[{int(bad[0])}] is DETECTABLE: the human's choice is not in the robot's set, "
             "so the robot's belief B_R is undefined and so are entropy change and regret"
         )
-    count = r.shape[0]
     if infer_h == infer_r:
         probs_u, ent_u, means_u, case_of = _beliefs(
             infer_r, problem, np.concatenate([h, r]), np.concatenate([choice, choice])
@@ -387,20 +387,101 @@ def evaluate(
         pr, er, mr, cr = _beliefs(infer_r, problem, r, choice)
         probs_u, ent_u, means_u = (np.concatenate(x) for x in ((ph, pr), (eh, er), (mh, mr)))
         case_of = np.concatenate([ch, cr + ph.shape[0]])
-    # Plans of the distinct cases only: the same distinct means as over every row.
-    if isinstance(problem.planner, BeliefPlanner):
-        plans, plan_u, ret_u = belief_plan_returns(
-            problem.planner, probs_u, problem.prior.thetas, problem.theta_star
+    return _assemble(
+        problem.planner,
+        problem.theta_star,
+        problem.prior.thetas,
+        cls,
+        r,
+        h,
+        (probs_u, ent_u, means_u, case_of),
+        keep_probs=keep_probs,
+    )
+
+
+def measure(
+    classification: MaskClassification,
+    robot: npt.ArrayLike,
+    human: npt.ArrayLike,
+    beliefs_h: BeliefBatch,
+    beliefs_r: BeliefBatch,
+    planner: Planner | BeliefPlanner,
+    theta_star: npt.ArrayLike,
+    *,
+    keep_probs: bool = True,
+) -> EvaluationBatch:
+    """Steps 4–5 of the pipeline for beliefs computed elsewhere: plan, score, measure.
+
+    :func:`evaluate` ends with exactly this; a feedback type whose choice sets are implicit (a
+    correction tube, whose normaliser is a dynamic programme) classifies its tuples and infers
+    ``B_H`` and ``B_R`` its own way and hands them here, so planning, regret and entropy change
+    stay one code path.
+
+    Args:
+        classification: The tuples' classes (never DETECTABLE).
+        robot: ``C_R`` masks ``(P, n)`` when the sets are explicit; any ``(P, n)`` boolean
+            array (e.g. ``(P, 0)``) when they are not.
+        human: ``C_H`` masks, likewise.
+        beliefs_h: ``B_H`` of each tuple, ``P`` rows.
+        beliefs_r: ``B_R`` of each tuple, ``P`` rows, over the same grid.
+        planner: The world's planner.
+        theta_star: The true parameters ``(d,)``.
+        keep_probs: Keep the beliefs in the result.
+
+    Returns:
+        The :class:`EvaluationBatch`.
+    """
+    count = len(beliefs_h)
+    if len(beliefs_r) != count or len(classification) != count:
+        raise InvalidArgumentError(
+            f"classification, beliefs_h and beliefs_r must have one row per tuple; got "
+            f"{len(classification)}, {count} and {len(beliefs_r)}"
         )
+    probs = np.concatenate([beliefs_h.probs, beliefs_r.probs])
+    ent = np.concatenate([beliefs_h.entropies(), beliefs_r.entropies()])
+    means = np.concatenate([beliefs_h.means(), beliefs_r.means()])
+    return _assemble(
+        planner,
+        float_array(theta_star, "theta_star", 1),
+        beliefs_h.thetas,
+        classification,
+        np.asarray(robot, dtype=bool),
+        np.asarray(human, dtype=bool),
+        (probs, ent, means, np.arange(2 * count, dtype=np.intp)),
+        keep_probs=keep_probs,
+    )
+
+
+def _assemble(
+    planner: Planner | BeliefPlanner,
+    theta_star: FloatArray,
+    thetas: FloatArray,
+    cls: MaskClassification,
+    r: BoolArray,
+    h: BoolArray,
+    cases: tuple[FloatArray, FloatArray, FloatArray, IntArray],
+    *,
+    keep_probs: bool,
+) -> EvaluationBatch:
+    """Plan for the distinct cases, score with ``θ*`` and lay out the batch (steps 4–5).
+
+    ``cases`` holds the beliefs of the distinct (set, chosen) cases (probabilities, entropies,
+    means) and the case of each row: the ``P`` human-side rows, then the ``P`` robot-side rows.
+    """
+    probs_u, ent_u, means_u, case_of = cases
+    count = case_of.shape[0] // 2
+    # Plans of the distinct cases only: the same distinct means as over every row.
+    if isinstance(planner, BeliefPlanner):
+        plans, plan_u, ret_u = belief_plan_returns(planner, probs_u, thetas, theta_star)
     else:
-        plans, plan_u, ret_u = plan_returns(problem.planner, means_u, problem.theta_star)
+        plans, plan_u, ret_u = plan_returns(planner, means_u, theta_star)
     ent, means, ret, inverse = ent_u[case_of], means_u[case_of], ret_u[case_of], plan_u[case_of]
-    probs_all = probs_u[case_of] if keep_probs else probs_u[:0]
     if keep_probs:
+        probs_all = probs_u[case_of]
         probs_all.setflags(write=False)
         probs_h, probs_r = probs_all[:count], probs_all[count:]
     else:
-        probs_h = probs_r = np.zeros((0, problem.prior.k))
+        probs_h = probs_r = np.zeros((0, thetas.shape[0]))
     return EvaluationBatch(
         classification=cls,
         robot=r,
@@ -418,7 +499,7 @@ def evaluate(
         plan_r=inverse[count:].astype(np.intp),
         probs_h=probs_h,
         probs_r=probs_r,
-        thetas=problem.prior.thetas,
+        thetas=thetas,
     )
 
 
