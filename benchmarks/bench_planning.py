@@ -17,7 +17,7 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.core.inference import linear_rewards
+from csmisspec_theory.core.beliefs import linear_rewards
 from csmisspec_theory.worlds.gridworld import (
     Gridworld,
     circle_prior,

@@ -1,10 +1,11 @@
 """csmisspec-theory: choice-set misspecification in reward inference, made executable.
 
 The public API is flat: everything below is importable as ``csmisspec_theory.NAME``. The
-layers, from the bottom: ``errors`` and ``validation``; ``core`` (choices, inference, measures,
-symmetry, sampling, the evaluation pipeline); ``models`` (humans and robots); ``worlds``
-(the gridworld); ``feedback`` (feedback types); ``reproduction``; and on top ``plotting``,
-``strategies`` and ``cli``. No module imports a layer above its own.
+layers, from the bottom: ``errors``, ``validation`` and ``version``; ``core`` (choices,
+beliefs, inference, measures, symmetry, sampling, the evaluation pipeline: domain-free);
+``worlds`` (the gridworld); ``models`` (humans and robots); ``feedback`` (feedback types);
+``reproduction`` (and ``plotting``, which draws what a run computed); on top ``strategies`` and
+the command line. No module imports a layer above its own (``tests/test_architecture.py``).
 
 The reproduction (``reproduce``, ``ReproductionConfig``, ``ReproductionResult``) is loaded on
 first use, and plotting, the command line and the hypothesis strategies
@@ -16,33 +17,29 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from csmisspec_theory.core.beliefs import Belief, BeliefBatch, Prior, linear_rewards
 from csmisspec_theory.core.choices import (
     PAPER_CLASSES,
     Classification,
     Location,
-    MaskClassification,
     MisspecificationClass,
     Relation,
     as_choice_set,
     classify,
-    classify_masks,
     optimal_choice,
     relation,
     tie_classes,
 )
 from csmisspec_theory.core.inference import (
     ARGMAX_TOL,
-    Belief,
-    BeliefBatch,
     Observation,
-    Prior,
-    linear_rewards,
     posterior,
     posterior_batch,
     posterior_sequence,
     posterior_values,
     posterior_values_batch,
 )
+from csmisspec_theory.core.masks import MaskClassification, classify_masks
 from csmisspec_theory.core.measures import (
     ChoicePlanner,
     Planner,
@@ -52,15 +49,8 @@ from csmisspec_theory.core.measures import (
     regret,
     true_return,
 )
-from csmisspec_theory.core.pipeline import (
-    ChoiceProblem,
-    EvaluationBatch,
-    HumanModel,
-    PairEvaluation,
-    RobotModel,
-    evaluate,
-    measure,
-)
+from csmisspec_theory.core.pipeline import ChoiceProblem, HumanModel, RobotModel, evaluate, measure
+from csmisspec_theory.core.results import EvaluationBatch, PairEvaluation
 from csmisspec_theory.core.sampling import (
     enumerate_pairs,
     sample_class_tuples,
@@ -188,7 +178,6 @@ __all__ = [
     "enumerate_pairs",
     "evaluate",
     "evaluate_masks",
-    "measure",
     "evaluate_pair",
     "evaluate_pairs",
     "generate_lava",
@@ -196,6 +185,7 @@ __all__ = [
     "linear_rewards",
     "load_lava",
     "master_choice_set",
+    "measure",
     "optimal_choice",
     "optimal_trajectories",
     "optimal_trajectory",

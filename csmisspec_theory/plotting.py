@@ -22,8 +22,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import numpy.typing as npt  # noqa: E402
 
+from csmisspec_theory.core.beliefs import Prior  # noqa: E402
 from csmisspec_theory.core.choices import PAPER_CLASSES  # noqa: E402
-from csmisspec_theory.core.inference import Prior  # noqa: E402
 
 if TYPE_CHECKING:
     from csmisspec_theory.reproduction.run import FigureData
@@ -161,19 +161,27 @@ def write_figures(out: Path, data: FigureData) -> list[str]:
     Figs. 3, 6–8) is the B3 tuple ``⟨C_R3, C_H⟩`` of largest regret and its B2 counterpart
     ``⟨C_R3 ∪ C_H, C_H⟩``.
     """
-    paper, large, goal_setup, goal = data.paper, data.large, data.goal_setup, data.goal
-    prior, theta_star = data.prior, data.theta_star
-    written = []
-    setups = paper.setups
+    written = [_worlds_figure(out, data)]
+    written += _box_figures(out, data)
+    written.append(_example_figure(out, data))
+    written.append(_goal_bias_figure(out, data))
+    return written
 
+
+def _worlds_figure(out: Path, data: FigureData) -> str:
+    setups, goal_setup = data.paper.setups, data.goal_setup
     fig, axes = plt.subplots(1, len(setups) + 1, figsize=(2.6 * (len(setups) + 1), 2.9))
     for ax, s in zip(axes, setups, strict=False):
         plot_world(ax, s.world, f"{s.name} (|C_M| = {len(s.master)})")
     plot_world(axes[-1], goal_setup.world, f"goal bias (|C_M| = {len(goal_setup.master)})")
     fig.suptitle("Gridworlds: lava in red (paper's Fig. 2, our seeded maps)", fontsize=10)
     fig.tight_layout()
-    written.append(_save(fig, out / "fig_worlds.png"))
+    return _save(fig, out / "fig_worlds.png")
 
+
+def _box_figures(out: Path, data: FigureData) -> list[str]:
+    paper, large = data.paper, data.large
+    written = []
     for attr, name, whiskers, label in (
         ("entropy_change", "fig_entropy_box.png", "range", "entropy change ΔH (nats)"),
         ("regret", "fig_regret_box.png", "iqr", "regret"),
@@ -193,9 +201,13 @@ def write_figures(out: Path, data: FigureData) -> list[str]:
         fig.suptitle(note, fontsize=9)
         fig.tight_layout()
         written.append(_save(fig, out / name))
+    return written
 
+
+def _example_figure(out: Path, data: FigureData) -> str:
+    prior, theta_star = data.prior, data.theta_star
     w, i3, b2 = data.example_world, data.example_b3, data.example_b2
-    setup, res = setups[w], paper.results[w]
+    setup, res = data.paper.setups[w], data.paper.results[w]
     master = setup.master
 
     def members(mask: npt.NDArray[np.bool_]) -> list[Any]:
@@ -216,8 +228,11 @@ def write_figures(out: Path, data: FigureData) -> list[str]:
         fontsize=10,
     )
     fig.tight_layout()
-    written.append(_save(fig, out / "fig_b2_b3_examples.png"))
+    return _save(fig, out / "fig_b2_b3_examples.png")
 
+
+def _goal_bias_figure(out: Path, data: FigureData) -> str:
+    goal_setup, goal, prior, theta_star = data.goal_setup, data.goal, data.prior, data.theta_star
     gm = goal_setup.master
     only_robot = [t for t in gm if not t.ends_at_goal]
     fig, axes = plt.subplots(1, 5, figsize=(15.5, 3.4))
@@ -240,8 +255,7 @@ def write_figures(out: Path, data: FigureData) -> list[str]:
         fontsize=10,
     )
     fig.tight_layout()
-    written.append(_save(fig, out / "fig_goal_bias.png"))
-    return written
+    return _save(fig, out / "fig_goal_bias.png")
 
 
 def _save(fig: Any, path: Path) -> str:

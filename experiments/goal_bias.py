@@ -22,7 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 import csmisspec_theory as cs
-from csmisspec_theory.core.pipeline import EvaluationBatch
+from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.reproduction import (
     WorldSetup,
     check_goal_bias_world,

@@ -25,7 +25,7 @@ import mpmath
 import numpy as np
 import sympy as sp
 
-from csmisspec_theory.core.inference import Prior
+from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.core.sampling import sample_tuples, swap
 from csmisspec_theory.feedback import evaluate_pairs
 from csmisspec_theory.worlds.gridworld import Gridworld, master_choice_set

@@ -11,7 +11,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from csmisspec_theory.core.choices import MisspecificationClass
-from csmisspec_theory.core.pipeline import PairEvaluation
+from csmisspec_theory.core.results import PairEvaluation
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
 from csmisspec_theory.feedback import evaluate_pair, evaluate_pairs
 from csmisspec_theory.strategies._grid import gridworlds

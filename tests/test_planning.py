@@ -10,7 +10,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from csmisspec_theory.core.inference import Prior
+from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.strategies._grid import gridworlds
 from csmisspec_theory.worlds.gridworld import (

@@ -8,7 +8,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import csmisspec_theory as cs
-from csmisspec_theory.core.choices import classify_masks
+from csmisspec_theory.core.masks import classify_masks
 from csmisspec_theory.core.sampling import (
     enumerate_pairs,
     sample_class_tuples,

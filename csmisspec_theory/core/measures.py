@@ -20,7 +20,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.core.inference import Belief, linear_rewards
+from csmisspec_theory.core.beliefs import Belief, linear_rewards
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.validation import TIE_TOL, float_array
 

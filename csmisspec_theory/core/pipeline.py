@@ -33,27 +33,22 @@ from typing import Any, Protocol
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.core.choices import (
-    Classification,
-    MaskClassification,
-    MisspecificationClass,
-    classify_masks,
-)
-from csmisspec_theory.core.inference import Belief, BeliefBatch, Prior, linear_rewards
+from csmisspec_theory.core.beliefs import BeliefBatch, Prior, linear_rewards
+from csmisspec_theory.core.choices import MisspecificationClass
+from csmisspec_theory.core.masks import MaskClassification, classify_masks
 from csmisspec_theory.core.measures import (
     BeliefPlanner,
     Planner,
     belief_plan_returns,
     plan_returns,
 )
+from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
 from csmisspec_theory.validation import TIE_TOL, check_tol, float_array, readonly
 
 __all__ = [
     "ChoiceProblem",
-    "EvaluationBatch",
     "HumanModel",
-    "PairEvaluation",
     "Planner",
     "RobotModel",
     "evaluate",
@@ -168,137 +163,6 @@ class ChoiceProblem:
     def size(self) -> int:
         """The number ``n`` of master elements."""
         return int(self.true_values.shape[0])
-
-
-@dataclass(frozen=True, eq=False)
-class EvaluationBatch:
-    r"""The evaluation of many tuples of one master set, as aligned arrays (one row a tuple).
-
-    Attributes:
-        classification: Codes, relations, optima, best elements and human choices.
-        robot: ``C_R`` membership masks, shape ``(P, n)``.
-        human: ``C_H`` membership masks, shape ``(P, n)``.
-        entropy_h: ``H(B_H)`` in nats, ``(P,)``.
-        entropy_r: ``H(B_R)``, ``(P,)``.
-        entropy_change: ``ΔH = H(B_H) − H(B_R)``, ``(P,)``.
-        mean_h: ``θ̄_H``, ``(P, d)``.
-        mean_r: ``θ̄_R``, ``(P, d)``.
-        return_h: ``θ*·φ(ξ*(θ̄_H))``, ``(P,)``.
-        return_r: ``θ*·φ(ξ*(θ̄_R))``, ``(P,)``.
-        regret: ``return_h − return_r``, ``(P,)``.
-        plans: The optimal plans of the distinct mean parameters.
-        plan_h: Index into ``plans`` of ``ξ*(θ̄_H)``, ``(P,)``.
-        plan_r: Index into ``plans`` of ``ξ*(θ̄_R)``, ``(P,)``.
-        probs_h: ``B_H``, ``(P, K)`` (``(0, K)`` when not kept).
-        probs_r: ``B_R``, ``(P, K)`` (likewise).
-        thetas: The prior's grid, ``(K, d)``.
-    """
-
-    classification: MaskClassification
-    robot: BoolArray
-    human: BoolArray
-    entropy_h: FloatArray
-    entropy_r: FloatArray
-    entropy_change: FloatArray
-    mean_h: FloatArray
-    mean_r: FloatArray
-    return_h: FloatArray
-    return_r: FloatArray
-    regret: FloatArray
-    plans: list[Any]
-    plan_h: IntArray
-    plan_r: IntArray
-    probs_h: FloatArray
-    probs_r: FloatArray
-    thetas: FloatArray
-
-    def __len__(self) -> int:
-        return int(self.regret.shape[0])
-
-    @property
-    def code(self) -> npt.NDArray[np.int8]:
-        """Integer class codes, ``(P,)`` (see :meth:`where`)."""
-        return self.classification.code
-
-    def where(self, cls: MisspecificationClass | str) -> BoolArray:
-        """Boolean mask of the tuples of class ``cls``, ``(P,)``."""
-        return self.classification.where(cls)
-
-    @property
-    def human_choice(self) -> IntArray:
-        """Master index of each tuple's human choice ``c_H``, ``(P,)``."""
-        return self.classification.human_choice
-
-    def objects(self, master: Sequence[Any]) -> list[PairEvaluation]:
-        """One :class:`PairEvaluation` per tuple (needs the kept beliefs)."""
-        if self.probs_h.shape[0] != len(self):
-            raise InvalidArgumentError("the beliefs were not kept (keep_probs=False)")
-        beliefs_h = BeliefBatch(self.probs_h, self.thetas)
-        beliefs_r = BeliefBatch(self.probs_r, self.thetas)
-        out = []
-        for p in range(len(self)):
-            cls = self.classification.classification(p, master)
-            ret_h, ret_r = float(self.return_h[p]), float(self.return_r[p])
-            out.append(
-                PairEvaluation(
-                    entropy_change=float(self.entropy_change[p]),
-                    regret=ret_h - ret_r,
-                    classification=cls,
-                    belief_h=beliefs_h[p],
-                    belief_r=beliefs_r[p],
-                    human_choice=cls.human_choice,
-                    human_choice_index=int(self.classification.human_choice[p]),
-                    mean_h=self.mean_h[p],
-                    mean_r=self.mean_r[p],
-                    plan_h=self.plans[int(self.plan_h[p])],
-                    plan_r=self.plans[int(self.plan_r[p])],
-                    return_h=ret_h,
-                    return_r=ret_r,
-                )
-            )
-        return out
-
-
-@dataclass(frozen=True, eq=False)
-class PairEvaluation:
-    r"""The evaluation of one tuple ``⟨C_R, C_H⟩`` (SPEC §2.5).
-
-    Attributes:
-        entropy_change: ``ΔH = H(B_H) − H(B_R)`` in nats; positive means overconfidence.
-        regret: ``θ*·φ(plan_h) − θ*·φ(plan_r)``; can be negative.
-        classification: The class of the tuple (never DETECTABLE), computed with the true
-            reward and ``tol = 1e-9``; its ``human_choice`` is ``c_H``.
-        belief_h: ``B_H = B(· | c_H, C_H)``.
-        belief_r: ``B_R = B(· | c_H, C_R)``.
-        human_choice: ``c_H``, the human's choice.
-        human_choice_index: The row of ``c_H`` in the master list.
-        mean_h: ``θ̄_H``, the mean of ``B_H``, shape ``(d,)``.
-        mean_r: ``θ̄_R``, shape ``(d,)``.
-        plan_h: ``ξ*(θ̄_H)``, the optimal plan for ``θ̄_H``.
-        plan_r: ``ξ*(θ̄_R)``.
-        return_h: ``θ*·φ(plan_h)``.
-        return_r: ``θ*·φ(plan_r)``.
-    """
-
-    entropy_change: float
-    regret: float
-    classification: Classification[Any]
-    belief_h: Belief
-    belief_r: Belief
-    human_choice: Any
-    human_choice_index: int
-    mean_h: FloatArray
-    mean_r: FloatArray
-    plan_h: Any
-    plan_r: Any
-    return_h: float
-    return_r: float
-
-    def __repr__(self) -> str:
-        return (
-            f"PairEvaluation(class={self.classification.code}, "
-            f"entropy_change={self.entropy_change:.6g}, regret={self.regret:.6g})"
-        )
 
 
 def _check_masks(problem: ChoiceProblem, robot: Any, human: Any) -> tuple[BoolArray, BoolArray]:

@@ -25,14 +25,16 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from csmisspec_theory.core.beliefs import Prior, linear_rewards
 from csmisspec_theory.core.choices import classify
-from csmisspec_theory.core.inference import Prior, linear_rewards
-from csmisspec_theory.core.pipeline import ChoiceProblem, EvaluationBatch, PairEvaluation, evaluate
+from csmisspec_theory.core.pipeline import ChoiceProblem, evaluate
+from csmisspec_theory.core.results import EvaluationBatch, PairEvaluation
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
 from csmisspec_theory.models import BoltzmannRobot, GivenChoices, OptimalHuman
 from csmisspec_theory.validation import TIE_TOL
-from csmisspec_theory.worlds.gridworld.planning import Trajectory, planner_for
+from csmisspec_theory.worlds.gridworld import Trajectory
+from csmisspec_theory.worlds.gridworld.planning import planner_for
 from csmisspec_theory.worlds.gridworld.world import Gridworld, check_thetas
 
 __all__ = [

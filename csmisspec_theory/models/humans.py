@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.core.choices import classify_masks
+from csmisspec_theory.core.masks import classify_masks
 from csmisspec_theory.errors import InvalidArgumentError
 from csmisspec_theory.validation import TIE_TOL, check_tol
 

@@ -12,7 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.core.inference import BeliefBatch, Prior, posterior_values_batch
+from csmisspec_theory.core.beliefs import BeliefBatch, Prior
+from csmisspec_theory.core.inference import posterior_values_batch
 from csmisspec_theory.validation import check_beta
 
 __all__ = ["BoltzmannRobot"]

@@ -20,7 +20,7 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.choices import PAPER_CLASSES, MisspecificationClass
-from csmisspec_theory.core.pipeline import EvaluationBatch
+from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.core.sampling import IndexPair, swap
 from csmisspec_theory.core.symmetry import SymmetricDistribution
 from csmisspec_theory.errors import InvalidArgumentError

@@ -10,12 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.core.choices import (
-    PAPER_CLASSES,
-    MaskClassification,
-    MisspecificationClass,
-    classify_masks,
-)
+from csmisspec_theory.core.choices import PAPER_CLASSES, MisspecificationClass
+from csmisspec_theory.core.masks import MaskClassification, classify_masks
 from csmisspec_theory.core.sampling import enumerate_pairs
 from csmisspec_theory.errors import InvalidArgumentError
 from csmisspec_theory.reproduction.setup import WorldSetup, evaluate_setup

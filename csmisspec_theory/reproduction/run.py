@@ -25,7 +25,7 @@ import os
 import shutil
 import tempfile
 import time
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -34,14 +34,14 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.core.choices import MisspecificationClass
-from csmisspec_theory.core.inference import Prior
-from csmisspec_theory.core.pipeline import EvaluationBatch
-from csmisspec_theory.core.sampling import sample_tuples
+from csmisspec_theory.core.results import EvaluationBatch
+from csmisspec_theory.core.sampling import IndexPair, sample_tuples
 from csmisspec_theory.errors import require
-from csmisspec_theory.reproduction.claims import ClaimInputs, decide_claims
+from csmisspec_theory.reproduction.claims import Claim, ClaimInputs, decide_claims
 from csmisspec_theory.reproduction.config import ReproductionConfig, ReproductionResult
-from csmisspec_theory.reproduction.exact import exact_enumeration
+from csmisspec_theory.reproduction.exact import ExactSummary, exact_enumeration
 from csmisspec_theory.reproduction.formats import csv_table
 from csmisspec_theory.reproduction.report import (
     claims_json,
@@ -169,6 +169,88 @@ def _staging(out: Path) -> Iterator[Path]:
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+@dataclass(frozen=True, eq=False)
+class _Runs:
+    """What the computing stages of a run produce."""
+
+    setups: list[WorldSetup]
+    goal_setup: WorldSetup
+    paper: RandomizedRun
+    c9_pairs: list[list[IndexPair]]
+    large: RandomizedRun | None
+    goal: EvaluationBatch
+    exact: list[ExactSummary]
+
+
+def _runs(
+    config: ReproductionConfig,
+    world_list: Sequence[Any],
+    gworld: Any,
+    prior: Prior,
+    theta_star: npt.NDArray[np.float64],
+    rng: np.random.Generator,
+    step: Callable[[str], None],
+) -> _Runs:
+    """The computing stages, in order, each drawing from ``rng`` in turn (determinism)."""
+    setups = [setup_world(f"world {i}", w, prior, theta_star) for i, w in enumerate(world_list)]
+    goal_setup = setup_world("goal bias", gworld, prior, theta_star)
+    step("master sets")
+
+    modes: dict[str, Any] = {"a2": config.a2_mode, "a3": config.a3_mode}
+    paper = run_randomized(setups, config.beta, rng, per_class=config.tuples_per_class, **modes)
+    # Claim C9's own A3 tuples, in swap-closed halves (never used by the tables).
+    c9_pairs = [
+        sample_tuples(
+            s.values, M.A3, 2 * math.ceil(config.tuples_per_class / 2), rng, symmetric=True
+        )
+        for s in setups
+    ]
+    step("paper run")
+
+    large_per_world = math.ceil(config.samples / len(setups)) if config.samples else 0
+    if config.a3_mode == "symmetric" and large_per_world % 2:
+        large_per_world += 1
+    large = (
+        run_randomized(
+            setups, config.beta, rng, per_class=large_per_world, keep_probs=False, **modes
+        )
+        if large_per_world
+        else None
+    )
+    step("large run")
+
+    g_robot, g_human = goal_bias_tuple(goal_setup)
+    goal = evaluate_setup(goal_setup, g_robot, g_human, config.beta)
+    step("goal bias")
+
+    exact = [
+        exact_enumeration(s, config.beta, min(config.exact_n, len(s.master)))
+        for s in setups
+        if config.exact_n
+    ]
+    step("exact enumeration")
+    return _Runs(setups, goal_setup, paper, c9_pairs, large, goal, exact)
+
+
+def _text_files(
+    config: ReproductionConfig, runs: _Runs, rng: np.random.Generator
+) -> tuple[dict[str, str], list[Claim]]:
+    """Every text output (name → text) and the decided claims."""
+    files: dict[str, str] = {}
+    h, rows = per_sample_rows("paper", runs.paper)
+    files["samples.csv"] = csv_table(h, rows)
+    if runs.large is not None:
+        h, rows = per_sample_rows("large", runs.large)
+        files["samples_large.csv"] = csv_table(h, rows)
+    inputs = ClaimInputs(config, runs.paper, runs.large, runs.goal, runs.exact, runs.c9_pairs, rng)
+    claims = decide_claims(inputs)
+    files.update(tables(config, runs.paper, runs.large, runs.goal, runs.exact))
+    files["claims.md"] = claims_markdown(claims)
+    files["claims.json"] = claims_json(claims)
+    files["summary.md"] = summary_markdown(config, files, claims)
+    return files, claims
+
+
 def reproduce(
     config: ReproductionConfig,
     out: str | os.PathLike[str],
@@ -201,9 +283,6 @@ def reproduce(
     theta_star = theta_star_at(prior, config.theta_star_index)
     world_list = list(paper_gridworlds() if worlds is None else worlds)
     gworld = goal_bias_gridworld() if goal_world is None else goal_world
-    large_per_world = math.ceil(config.samples / len(world_list)) if config.samples else 0
-    if config.a3_mode == "symmetric" and large_per_world % 2:
-        large_per_world += 1
     stages = [s for s in STAGES if config.figures or s != "figures"]
 
     with _progress(progress) as bar, _staging(Path(out)) as tmp:
@@ -217,65 +296,23 @@ def reproduce(
             following = stages.index(name) + 1
             bar.update(task, advance=1, description=stages[min(following, len(stages) - 1)])
 
-        setups = [setup_world(f"world {i}", w, prior, theta_star) for i, w in enumerate(world_list)]
-        goal_setup = setup_world("goal bias", gworld, prior, theta_star)
-        step("master sets")
-
-        modes: dict[str, Any] = {"a2": config.a2_mode, "a3": config.a3_mode}
-        paper = run_randomized(setups, config.beta, rng, per_class=config.tuples_per_class, **modes)
-        # Claim C9's own A3 tuples, in swap-closed halves (never used by the tables).
-        c9_pairs = [
-            sample_tuples(
-                s.values, M.A3, 2 * math.ceil(config.tuples_per_class / 2), rng, symmetric=True
-            )
-            for s in setups
-        ]
-        step("paper run")
-
-        large = (
-            run_randomized(
-                setups, config.beta, rng, per_class=large_per_world, keep_probs=False, **modes
-            )
-            if large_per_world
-            else None
-        )
-        step("large run")
-
-        g_robot, g_human = goal_bias_tuple(goal_setup)
-        goal = evaluate_setup(goal_setup, g_robot, g_human, config.beta)
-        step("goal bias")
-
-        exact = [
-            exact_enumeration(s, config.beta, min(config.exact_n, len(s.master)))
-            for s in setups
-            if config.exact_n
-        ]
-        step("exact enumeration")
-
-        files: dict[str, str] = {}
-        h, rows = per_sample_rows("paper", paper)
-        files["samples.csv"] = csv_table(h, rows)
-        if large is not None:
-            h, rows = per_sample_rows("large", large)
-            files["samples_large.csv"] = csv_table(h, rows)
-        claims = decide_claims(ClaimInputs(config, paper, large, goal, exact, c9_pairs, rng))
-        files.update(tables(config, paper, large, goal, exact))
-        files["claims.md"] = claims_markdown(claims)
-        files["claims.json"] = claims_json(claims)
-        files["summary.md"] = summary_markdown(config, files, claims)
+        runs = _runs(config, world_list, gworld, prior, theta_star, rng, step)
+        files, claims = _text_files(config, runs, rng)
         for name, text in files.items():
             (tmp / name).write_text(text, encoding="utf-8")
         step("tables and claims")
 
         if config.figures:
-            from csmisspec_theory import plotting
+            from csmisspec_theory.plotting import write_figures  # matplotlib: only when used
 
-            data = figure_data(paper, large, goal_setup, goal, prior, theta_star, config.beta)
-            plotting.write_figures(tmp, data)
+            data = figure_data(
+                runs.paper, runs.large, runs.goal_setup, runs.goal, prior, theta_star, config.beta
+            )
+            write_figures(tmp, data)
             step("figures")
 
         timings["total"] = time.perf_counter() - t_all
-        meta = metadata(config, theta_star, setups, goal_setup, timings)
+        meta = metadata(config, theta_star, runs.setups, runs.goal_setup, timings)
         text = json.dumps(meta, indent=2, allow_nan=False) + "\n"
         (tmp / "metadata.json").write_text(text, encoding="utf-8")
         written = sorted(p.name for p in tmp.iterdir())

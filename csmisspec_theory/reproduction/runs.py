@@ -11,7 +11,7 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.choices import PAPER_CLASSES, MisspecificationClass
-from csmisspec_theory.core.pipeline import EvaluationBatch
+from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.core.sampling import IndexPair, sample_class_tuples
 from csmisspec_theory.errors import InvalidArgumentError
 from csmisspec_theory.reproduction.setup import WorldSetup, evaluate_setup, pair_masks

@@ -8,8 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.core.inference import Prior
-from csmisspec_theory.core.pipeline import ChoiceProblem, EvaluationBatch, evaluate
+from csmisspec_theory.core.beliefs import Prior
+from csmisspec_theory.core.pipeline import ChoiceProblem, evaluate
+from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.core.sampling import IndexPair
 from csmisspec_theory.feedback.demonstration import EVALUATION_TOL, demonstration_problem
 from csmisspec_theory.models import BoltzmannRobot, OptimalHuman

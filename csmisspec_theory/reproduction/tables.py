@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from csmisspec_theory.core.choices import PAPER_CLASSES
-from csmisspec_theory.core.pipeline import EvaluationBatch
+from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.reproduction.config import PAPER, ReproductionConfig
 from csmisspec_theory.reproduction.exact import ExactSummary
 from csmisspec_theory.reproduction.formats import csv_table, markdown_table

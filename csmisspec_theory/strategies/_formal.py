@@ -10,8 +10,8 @@ from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 from hypothesis.extra import numpy as hnp
 
+from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.core.choices import MisspecificationClass
-from csmisspec_theory.core.inference import Prior
 
 __all__ = [
     "ChoiceSetPair",

@@ -19,13 +19,11 @@ from csmisspec_theory.worlds.gridworld.planning import (
     DP_BACKENDS,
     MASTER_SET_TOL,
     GridworldPlanner,
-    Trajectory,
     master_choice_set,
     optimal_trajectories,
     optimal_trajectory,
     optimal_values,
     planner_for,
-    rollout,
 )
 from csmisspec_theory.worlds.gridworld.prior import (
     DEFAULT_K,
@@ -35,6 +33,7 @@ from csmisspec_theory.worlds.gridworld.prior import (
     default_theta_star_index,
     theta_star_at,
 )
+from csmisspec_theory.worlds.gridworld.trajectories import Trajectory, rollout
 from csmisspec_theory.worlds.gridworld.world import (
     ACTION_NAMES,
     ACTIONS,

@@ -11,7 +11,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.core.inference import Prior
+from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.validation import as_int, is_real
 

@@ -1,0 +1,267 @@
+r"""Batched classification: many tuples over one master set, as membership masks (SPEC §2.2).
+
+The vectorised equivalent of :func:`~csmisspec_theory.core.choices.classify`, with integer class,
+relation and location codes in arrays, and the constructor of a classification from its
+ingredients for feedback types whose sets are implicit.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TypeVar
+
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.core.choices import (
+    CLASS_CODES,
+    LOCATIONS,
+    RELATIONS,
+    Classification,
+    Location,
+    MisspecificationClass,
+    Relation,
+    class_code,
+)
+from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.validation import check_tol
+
+__all__ = ["MaskClassification", "classification_from_parts", "classify_masks"]
+
+T = TypeVar("T")
+
+IntArray = npt.NDArray[np.intp]
+CodeArray = npt.NDArray[np.int8]
+
+# _CODE_TABLE[inside, relation, optimum]: the integer class code, from the one definition.
+_CODE_TABLE = np.array(
+    [
+        [
+            [
+                class_code(bool(inside), rel, opt).int_code
+                if not (bool(inside) and rel is Relation.SUBSET and opt is Location.ROBOT_ONLY)
+                and not (bool(inside) and rel is Relation.DISJOINT)
+                else -1
+                for opt in Location
+            ]
+            for rel in Relation
+        ]
+        for inside in (0, 1)
+    ],
+    dtype=np.int8,
+)
+
+
+@dataclass(frozen=True, eq=False)
+class MaskClassification:
+    """The classification of many tuples over one master set, from :func:`classify_masks`.
+
+    Every array has one entry per tuple ``p``; indices are rows of the master set. Codes,
+    relations and locations are integer codes into :data:`CLASS_CODES`, :data:`RELATIONS` and
+    :data:`LOCATIONS` (compare with :meth:`where`, never with strings).
+
+    Attributes:
+        code: Integer class codes, shape ``(P,)`` (``CLASS_CODES[code[p]]`` is the class).
+        human_choice: Index of the human's choice ``c_H``.
+        relation: Integer relation codes (``RELATIONS[relation[p]]``).
+        optimum: Integer location codes (``LOCATIONS[optimum[p]]``).
+        best: Index of the optimal element ``.best`` of :func:`classify`.
+        v_star: The optimal value over ``C_R ∪ C_H``.
+    """
+
+    code: CodeArray
+    human_choice: IntArray
+    relation: CodeArray
+    optimum: CodeArray
+    best: IntArray
+    v_star: npt.NDArray[np.float64]
+
+    def __len__(self) -> int:
+        return int(self.code.shape[0])
+
+    def where(self, cls: MisspecificationClass | str) -> npt.NDArray[np.bool_]:
+        """Boolean mask of the tuples of class ``cls``, shape ``(P,)``."""
+        mask: npt.NDArray[np.bool_] = self.code == MisspecificationClass(cls).int_code
+        return mask
+
+    def classes(self) -> list[MisspecificationClass]:
+        """The class of each tuple, as enum members."""
+        return [CLASS_CODES[int(c)] for c in self.code]
+
+    def classification(self, p: int, choices: Sequence[T]) -> Classification[T]:
+        """Tuple ``p`` as a :class:`Classification` over the master ``choices``."""
+        return Classification(
+            code=CLASS_CODES[int(self.code[p])],
+            relation=RELATIONS[int(self.relation[p])],
+            optimum=LOCATIONS[int(self.optimum[p])],
+            best=choices[int(self.best[p])],
+            human_choice=choices[int(self.human_choice[p])],
+            v_star=float(self.v_star[p]),
+        )
+
+
+def _mask_tie_classes(
+    v: npt.NDArray[np.float64], union: npt.NDArray[np.bool_], tol: float
+) -> IntArray:
+    """Tie classes of every row's union at once: ``(P, n)`` class of each member (0 = top).
+
+    Non-members get a class too (that of the member above them); callers mask them out.
+    """
+    order = np.argsort(-v, kind="stable")
+    vs = v[order]
+    us = union[:, order]
+    n = v.size
+    idx = np.where(us, np.arange(n), -1)
+    last = np.maximum.accumulate(idx, axis=1)  # last member at or before each position
+    prev = np.concatenate([np.full((us.shape[0], 1), -1), last[:, :-1]], axis=1)
+    gap = us & (prev >= 0) & (vs[np.maximum(prev, 0)] - vs[None, :] > tol)
+    level_sorted = np.cumsum(gap, axis=1)
+    level = np.empty_like(level_sorted)
+    level[:, order] = level_sorted
+    return level
+
+
+def classify_masks(
+    values: npt.ArrayLike,
+    robot: npt.ArrayLike,
+    human: npt.ArrayLike,
+    *,
+    tol: float = 0.0,
+    human_choice: npt.ArrayLike | None = None,
+) -> MaskClassification:
+    """Classify many tuples at once, given as membership masks over a master set.
+
+    The vectorised equivalent of :func:`classify` with both sets listed in master order (so
+    "first in the order of ``C_H``" is "lowest index"): tuple ``p`` gets the same code, relation,
+    optimum, best element and human choice as ``classify(C_R, C_H, values, tol=tol)`` with
+    ``C_R``, ``C_H`` the rows of ``robot[p]`` and ``human[p]`` in increasing order.
+
+    Args:
+        values: True rewards of the master set, shape ``(n,)``, finite.
+        robot: Masks of ``C_R``, shape ``(P, n)``, boolean, each row non-empty.
+        human: Masks of ``C_H``, shape ``(P, n)``, likewise.
+        tol: Tie tolerance ``≥ 0`` (tie classes over each ``C_R ∪ C_H``).
+        human_choice: The human's choice of each tuple, master indices ``(P,)`` inside
+            ``C_H``; ``None`` for the optimal human of :func:`optimal_choice`.
+
+    Returns:
+        The :class:`MaskClassification`.
+
+    Raises:
+        InvalidArgumentError: For mismatched shapes, an empty set, non-finite values, a bad
+            ``tol`` or a human choice outside its ``C_H``.
+
+    Examples:
+        >>> r = [[True, False, True]]
+        >>> h = [[True, True, False]]
+        >>> out = classify_masks([1.0, 0.0, 2.0], r, h)
+        >>> str(out.classes()[0]), int(out.human_choice[0]), int(out.best[0])
+        ('B3', 0, 2)
+    """
+    t = check_tol(tol)
+    try:
+        v = np.asarray(values, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InvalidTypeError("values must be an array of real rewards") from None
+    if v.ndim != 1 or v.size == 0 or not np.all(np.isfinite(v)):
+        raise InvalidArgumentError(
+            f"values must be a non-empty 1-d array of finite rewards, got shape {v.shape}"
+        )
+    r = np.asarray(robot)
+    h = np.asarray(human)
+    if r.dtype != np.bool_ or h.dtype != np.bool_:
+        raise InvalidTypeError("robot and human must be boolean membership masks")
+    if r.shape != h.shape or r.ndim != 2 or r.shape[1] != v.size:
+        raise InvalidArgumentError(
+            f"robot and human masks must both have shape (P, {v.size}); got {r.shape}, {h.shape}"
+        )
+    if not (r.any(axis=1).all() and h.any(axis=1).all()):
+        raise InvalidArgumentError("every robot and human set must be non-empty")
+    rows = np.arange(r.shape[0])
+    union = r | h
+    level = _mask_tie_classes(v, union, t)
+    if human_choice is None:
+        h_level = np.where(h, level, np.iinfo(level.dtype).max).min(axis=1)
+        cand = h & (level == h_level[:, None])
+        pref = cand & r
+        choice = np.where(pref.any(axis=1), pref.argmax(axis=1), cand.argmax(axis=1))
+    else:
+        choice = np.asarray(human_choice)
+        if choice.shape != (r.shape[0],) or not np.issubdtype(choice.dtype, np.integer):
+            raise InvalidArgumentError(
+                f"human_choice must be {r.shape[0]} integer master indices, got {choice!r}"
+            )
+        if np.any((choice < 0) | (choice >= v.size)) or not h[rows, choice].all():
+            raise InvalidArgumentError("every human_choice must be a member of its human set")
+    v_star = np.where(union, v[None, :], -np.inf).max(axis=1)
+    attains = union & (level == 0)
+    in_both = attains & r & h
+    in_robot = attains & r & ~h
+    in_human = attains & ~r
+    both = in_both.any(axis=1)
+    robot_only = ~both & in_robot.any(axis=1)
+    optimum = np.where(both, 0, np.where(robot_only, 1, 2))  # LOCATIONS order
+    best = np.where(
+        both,
+        in_both.argmax(axis=1),
+        np.where(robot_only, in_robot.argmax(axis=1), in_human.argmax(axis=1)),
+    )
+    equal = (r == h).all(axis=1)
+    r_extra = (r & ~h).any(axis=1)
+    h_extra = (h & ~r).any(axis=1)
+    meet = (r & h).any(axis=1)
+    rel = np.where(equal, 0, np.where(~r_extra, 1, np.where(~h_extra, 2, np.where(meet, 3, 4))))
+    return classification_from_parts(r[rows, choice], rel, optimum, choice, best, v_star)
+
+
+def classification_from_parts(
+    inside: npt.ArrayLike,
+    relation: npt.ArrayLike,
+    optimum: npt.ArrayLike,
+    human_choice: npt.ArrayLike,
+    best: npt.ArrayLike,
+    v_star: npt.ArrayLike,
+) -> MaskClassification:
+    """The classification of tuples from its ingredients (SPEC §2.2), for sets given implicitly.
+
+    :func:`classify_masks` computes the ingredients from membership masks; a feedback type whose
+    sets are implicit (a correction tube) computes them its own way (membership of ``c_H`` in
+    ``C_R``, the relation from exact counts, where the optimum lies by a max DP) and gets the
+    same codes from the one table of Table 1.
+
+    Args:
+        inside: Whether ``c_H ∈ C_R``, ``(P,)`` bool.
+        relation: Integer relation codes into :data:`RELATIONS`, ``(P,)``.
+        optimum: Integer location codes into :data:`LOCATIONS`, ``(P,)``.
+        human_choice: The human's choice per tuple, ``(P,)`` (any integer labels).
+        best: One optimal element per tuple, ``(P,)`` (likewise).
+        v_star: The optimal value per tuple, ``(P,)``.
+
+    Raises:
+        InvalidArgumentError: For an impossible combination (``B1``, or a disjoint tuple whose
+            human choice is in ``C_R``).
+
+    Examples:
+        >>> out = classification_from_parts([True], [2], [1], [0], [1], [3.0])
+        >>> str(out.classes()[0])
+        'B2'
+    """
+    ins = np.asarray(inside, dtype=bool)
+    rel = np.asarray(relation, dtype=np.intp)
+    opt = np.asarray(optimum, dtype=np.intp)
+    code = _CODE_TABLE[ins.astype(np.intp), rel, opt]
+    if np.any(code < 0):
+        bad = int(np.flatnonzero(code < 0)[0])
+        raise InvalidArgumentError(
+            f"tuple {bad}: no class has c_H in C_R with relation {RELATIONS[rel[bad]]} and the "
+            f"optimum {LOCATIONS[opt[bad]]} (B1 cannot occur)"
+        )
+    return MaskClassification(
+        code=code,
+        human_choice=np.asarray(human_choice).astype(np.intp),
+        relation=rel.astype(np.int8),
+        optimum=opt.astype(np.int8),
+        best=np.asarray(best).astype(np.intp),
+        v_star=np.asarray(v_star, dtype=np.float64),
+    )
