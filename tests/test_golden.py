@@ -25,7 +25,7 @@ DEFAULT = {
     "table2_entropy.csv": "a032427ea0ffeaf0b77a97211ba08c5ae40311c2a7ac0b5153e801bbc65284e8",
     "table3_regret.csv": "a5c0971ec94c0da65a09c146e133c12593612c1bad78d89d05c161936f4c596d",
     "table4_regret.csv": "0163a8ae5416ccc3c63ebeb9582e8f7511904c5ad084ab80aa04468d8d3697d5",
-    "claims.md": "401419a8069a59522c5234a6bbf76fc4b8936abd0208f654a0d4bdfc5dae5a62",
+    "claims.md": "394baae50ef5ef4f5f4649529b86915e1d3e32663ee1dbfb525b944016be0c93",
     "classes.md": "acada8620c8e7ede238aed49b9a974012dd3a5cafc31b2470263b3249b472958",
     "exact.md": "0800e504d5d606b37836532e0f5b9a200215ce8b4d68cb23201ab3dde5161b97",
     "goal_bias.md": "ff1fba7e0a4d94ba026189a643968bee55f0a3bbf45b1ce50363440a2795b432",
@@ -33,12 +33,12 @@ DEFAULT = {
     "table2_entropy.md": "466af5bc644ef8ef023c5b6fdd0507c1963a0b7a24018727977e65776d2146d3",
     "table3_regret.md": "972e592efeb6d4e1abb3827249d23f532895966bb56bde666b994a728d807cb4",
     "table4_regret.md": "04965cfaa7c10f966e7e650484fdf2f21897bb1a06a5e790fc35f32dbe4217d4",
-    "claims.json": "a01d574b7a88d39a2717e7fefcb6a89dd3ba55efd42adc1b52bf19799eaba451",
+    "claims.json": "5a6339273c2216640b742ee1e96fd9ba02c44d48dde9a02b0710945aad5d159c",
 }
 
 SMOKE = {
-    "claims.json": "17a957d31dea05682aee647c0cb32dbf4fbcb23f97c6f30e43e34f1d61d0ec11",
-    "claims.md": "8ec61fb3b4097b6572cecac270c0e06e998ba4de12024005606e9d2ad3f627ce",
+    "claims.json": "2d7c6670036e5311ca16e0bd29d68e5e7084cb777bec9858870580201847ab77",
+    "claims.md": "653f7f99dc87d29b7af1e2c6b82ae8f7e9084aa956702a129a02231625b747ef",
     "classes.csv": "cf8c495fea853cb7480f5932cb57727b649189dd1a7a220a306a4e1ec79b3ef9",
     "classes.md": "b3ab12c12f72103cc9218102e351b4c47af026b2f734f6be093bc14b953233bb",
     "exact.csv": "2178042dec91ad7b89e0e106ac10705c0a225d59b438eae96e8a59fa0a79bf13",

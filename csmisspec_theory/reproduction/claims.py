@@ -82,7 +82,11 @@ class Claim:
         return "holds" if self.holds else f"fails: {self.statistic}"
 
     def record(self) -> dict[str, Any]:
-        """The claim as a ``claims.json`` record (keys ``claim``, ``kind``, ``statistic`` …)."""
+        """The claim as a ``claims.json`` record.
+
+        Keys ``claim``, ``kind``, ``statistic``, ``value``, ``n``, ``holds``, ``why``, and
+        ``parts``, ``paper``, ``note`` and ``with_opposite_sign_convention`` where present.
+        """
         out: dict[str, Any] = {
             "claim": self.statement,
             "kind": self.kind,
@@ -90,6 +94,7 @@ class Claim:
             "value": self.value,
             "n": self.n,
             "holds": self.holds,
+            "why": self.why,
         }
         if self.parts is not None:
             out["parts"] = dict(self.parts)
@@ -327,6 +332,7 @@ def claim_c6(d: ClaimInputs) -> Claim:
         {"tails": tail, "difference_ci95": diffs},
         {c: int(d.big.pooled("regret", c).size) for c in ("A3", "B2", "B3")},
         all(v[0] > 0 for v in diffs.values()),
+        parts={f"heavier than {c}": diffs[f"B3 − {c}"][0] > 0 for c in ("A3", "B2")},
     )
 
 

@@ -59,7 +59,8 @@ def claims_markdown(claims: Sequence[Claim]) -> str:
     for c in claims:
         lines.append(f"## {c.id}: {c.statement}\n")
         lines.append(f"*Statistic:* {c.statistic}.\n")
-        lines.append(f"*Holds:* {format_value(c.holds)}.\n")
+        why = "" if c.holds else f" ({c.why})"
+        lines.append(f"*Holds:* {format_value(c.holds)}{why}.\n")
         lines.append("```json\n" + json.dumps(json_safe(c.value), indent=2) + "\n```\n")
         if c.parts is not None:
             parts = "; ".join(f"{k}: {format_value(v)}" for k, v in c.parts.items())
