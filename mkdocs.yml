@@ -128,6 +128,7 @@ nav:
       - The symmetry theorem: explanation/symmetry.md
       - The worst case (B3): explanation/worst-case.md
       - Conventions: explanation/conventions.md
+      - Architecture: explanation/architecture.md
   - Reference:
       - reference/index.md
       - Choice sets and the classifier: reference/choices.md

@@ -19,13 +19,12 @@ BETA = 1.0
 
 
 def run_world(job):
-    """Sample tuples in one world; everything heavy is batched over the tuples."""
+    """Sample tuples in one world and evaluate them in one call of the pipeline."""
     world_index, n, seed = job
     rng = np.random.default_rng(seed)  # one generator per world: results do not depend on WORKERS
     world = cs.paper_gridworlds()[world_index]
     master = cs.master_choice_set(world, PRIOR)
-    feats = np.array([t.features for t in master])  # (m, 3)
-    values = feats @ THETA_STAR
+    problem = cs.demonstration_problem(world, master, PRIOR, THETA_STAR)
     m = len(master)
 
     # Random pairs of non-empty subsets, as membership masks over the master set (master order).
@@ -34,30 +33,24 @@ def run_world(job):
     robot[np.arange(n), rng.integers(m, size=n)] = True
     human[np.arange(n), rng.integers(m, size=n)] = True
 
-    rows, keep_r, keep_h, chosen = [], [], [], []
-    for r_mask, h_mask in zip(robot, human, strict=True):
-        r_set = [master[i] for i in np.flatnonzero(r_mask)]
-        h_set = [master[i] for i in np.flatnonzero(h_mask)]
-        c = cs.classify(r_set, h_set, dict(zip(master, values, strict=True)), tol=1e-9)
-        if not c.code.is_paper_class:
-            continue  # EXACT or DETECTABLE: no misspecified inference to measure
-        rows.append({"world": world_index, "code": str(c.code)})
-        keep_r.append(r_mask)
-        keep_h.append(h_mask)
-        chosen.append(master.index(c.human_choice))
-
-    # B_H and B_R for every kept tuple in two batched calls (bitwise equal to one at a time).
-    b_h = cs.posterior_batch(feats, np.array(keep_h), np.array(chosen), PRIOR, BETA)
-    b_r = cs.posterior_batch(feats, np.array(keep_r), np.array(chosen), PRIOR, BETA)
-    # The robot plans with each belief's mean parameters: one batched DP for all of them.
-    plans_h = cs.optimal_trajectories(world, b_h.means())
-    plans_r = cs.optimal_trajectories(world, b_r.means())
-    for row, dh, ph, pr in zip(
-        rows, b_h.entropies() - b_r.entropies(), plans_h, plans_r, strict=True
-    ):
-        row["entropy_change"] = float(dh)
-        row["regret"] = ph.return_under(THETA_STAR) - pr.return_under(THETA_STAR)
-    return rows
+    # Keep the misspecified tuples (not EXACT, not DETECTABLE): one vectorised classification.
+    classes = cs.classify_masks(problem.true_values, robot, human, tol=cs.TIE_TOL).classes()
+    keep = np.array([c.is_paper_class for c in classes])
+    # The pipeline: optimal human -> B_H, B_R in one batched posterior -> one batched DP.
+    batch = cs.evaluate(
+        problem,
+        robot[keep],
+        human[keep],
+        human_model=cs.OptimalHuman(),
+        robot_model=cs.BoltzmannRobot(BETA),
+        keep_probs=False,
+    )
+    return [
+        {"world": world_index, "code": str(c), "entropy_change": float(dh), "regret": float(rg)}
+        for c, dh, rg in zip(
+            batch.classification.classes(), batch.entropy_change, batch.regret, strict=True
+        )
+    ]
 
 
 def main(n_per_world=2000, workers=2):
