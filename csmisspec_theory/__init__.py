@@ -77,7 +77,6 @@ from csmisspec_theory.feedback import (
 )
 from csmisspec_theory.models import BoltzmannRobot, GivenChoices, OptimalHuman
 from csmisspec_theory.validation import TIE_TOL
-from csmisspec_theory.version import __version__
 from csmisspec_theory.worlds.gridworld import (
     ACTION_NAMES,
     ACTIONS,
@@ -104,8 +103,10 @@ from csmisspec_theory.worlds.gridworld import (
 
 if TYPE_CHECKING:
     from csmisspec_theory.reproduction import ReproductionConfig, ReproductionResult, reproduce
+    from csmisspec_theory.version import __version__
 
 _LAZY = {
+    "__version__": "csmisspec_theory.version",  # reading package metadata costs ~20 ms
     "ReproductionConfig": "csmisspec_theory.reproduction",
     "ReproductionResult": "csmisspec_theory.reproduction",
     "reproduce": "csmisspec_theory.reproduction",
@@ -113,7 +114,7 @@ _LAZY = {
 
 
 def __getattr__(name: str) -> Any:
-    """Load the reproduction's names on first use (they pull in the whole experiment engine)."""
+    """Load the version and the reproduction's names on first use (they cost import time)."""
     if name in _LAZY:
         import importlib
 

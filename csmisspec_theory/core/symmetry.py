@@ -27,7 +27,7 @@ __all__ = ["PairSampler", "SymmetricDistribution", "symmetrized"]
 
 T = TypeVar("T", bound=Hashable)
 Pair = tuple[tuple[T, ...], tuple[T, ...]]
-PairSampler = Callable[[np.random.Generator], tuple[Any, Any]]
+PairSampler = Callable[["np.random.Generator"], tuple[Any, Any]]
 """A pair sampler: ``rng -> (C_x, C_y)``."""
 
 _REL_TOL = 1e-12

@@ -1,0 +1,74 @@
+"""Cold import time of ``import csmisspec_theory`` and the size of a core install (issue 10).
+
+Each timing is a fresh interpreter (``python -c``) that measures its own ``import`` with
+``time.perf_counter``; the figure printed is the median of the runs, beside ``import numpy``
+alone (the floor: the package needs it). The size is the ``site-packages`` of a fresh virtual
+environment holding the core wheel and its dependencies (numpy, networkx) only, pip and
+setuptools excluded.
+
+Usage: ``python benchmarks/bench_import.py [--runs N] [--size]`` (``--size`` builds the wheel
+and a throwaway venv: about a minute).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def import_ms(module: str, python: str, runs: int) -> float:
+    code = (
+        "import time; t = time.perf_counter(); import "
+        + module
+        + "; print((time.perf_counter() - t) * 1000)"
+    )
+    times = [
+        float(
+            subprocess.run([python, "-c", code], capture_output=True, text=True, check=True).stdout
+        )
+        for _ in range(runs)
+    ]
+    return statistics.median(times)
+
+
+def core_install_mb() -> tuple[float, list[str]]:
+    with tempfile.TemporaryDirectory() as tmp:
+        venv = Path(tmp) / "venv"
+        subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)
+        pip = [str(venv / "bin" / "python"), "-m", "pip", "install", "--quiet"]
+        subprocess.run([*pip, str(ROOT)], check=True)
+        site = next((venv / "lib").glob("python*/site-packages"))
+        skip = ("pip", "setuptools", "pkg_resources", "_distutils_hack", "distutils-precedence")
+        size = sum(
+            f.stat().st_size
+            for f in site.rglob("*")
+            if f.is_file() and not f.relative_to(site).parts[0].startswith(skip)
+        )
+        tops = sorted({p.name for p in site.iterdir() if not p.name.startswith(skip)})
+        return size / 2**20, tops
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--runs", type=int, default=15)
+    parser.add_argument("--size", action="store_true", help="also measure a core install's size")
+    args = parser.parse_args()
+    python = sys.executable
+    numpy_ms = import_ms("numpy", python, args.runs)
+    package_ms = import_ms("csmisspec_theory", python, args.runs)
+    print(f"import numpy:            {numpy_ms:6.1f} ms (median of {args.runs} fresh processes)")
+    print(f"import csmisspec_theory: {package_ms:6.1f} ms (target: under 150 ms)")
+    if args.size:
+        mb, tops = core_install_mb()
+        print(f"core install: {mb:.0f} MB of site-packages (target: under 120 MB)")
+        print("  holds:", ", ".join(tops))
+
+
+if __name__ == "__main__":
+    main()
