@@ -5,11 +5,23 @@ The command line needs the ``cli`` extra (click and rich); without it, one line 
 
 from __future__ import annotations
 
+import signal
 import sys
+from types import FrameType
+
+
+def _terminate(signum: int, frame: FrameType | None) -> None:
+    """SIGTERM unwinds like an exception, so a run's clean-up (its staging folder) still runs."""
+    raise SystemExit(128 + signum)
 
 
 def main() -> None:
-    """Run the ``csmisspec`` command line, or say in one line which extra it needs."""
+    """Run the ``csmisspec`` command line, or say in one line which extra it needs.
+
+    SIGTERM and SIGINT unwind the stack (SystemExit, KeyboardInterrupt), so an interrupted
+    ``reproduce`` leaves no partial output behind.
+    """
+    signal.signal(signal.SIGTERM, _terminate)
     try:
         from csmisspec_theory.cli import main as cli_main
     except ImportError as exc:  # click or rich missing

@@ -169,7 +169,8 @@ def reproduce(out: str, smoke: bool, **options: Any) -> None:
     given = {name: value for name, value in options.items() if value is not None}
     config = dataclasses.replace(base, **given)
     console = Console(stderr=True)
-    result = run(config, out, progress=console.is_terminal)
+    piped = functools.partial(click.echo, err=True)
+    result = run(config, out, progress=True if console.is_terminal else piped)
     held = [cid for cid, c in result.claims.items() if c["holds"] is True]
     failed = [cid for cid, c in result.claims.items() if c["holds"] is False]
     undecided = [cid for cid, c in result.claims.items() if c["holds"] is None]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sympy as sp
 
-from ._common import (
+from csmisspec_theory.proofs._common import (
     check_equal,
     check_nonnegative,
     classify,

@@ -132,21 +132,37 @@ def figure_data(
     return FigureData(paper, large, goal_setup, goal, prior, theta_star, w, i3, b2)
 
 
-class _NoProgress:
-    """The progress display's interface, doing nothing (no terminal, or rich not installed)."""
+class _LineProgress:
+    """The progress display's interface, as one line per finished stage (or nothing)."""
+
+    def __init__(self, echo: Callable[[str], None] | None) -> None:
+        self.echo = echo
+        self.done = 0
+        self.total = 0
+        self.current = ""
+        self.start = time.perf_counter()
 
     def add_task(self, description: str, total: int) -> int:
+        self.total, self.current = total, description
         return 0
 
     def update(self, task: int, *, advance: int, description: str) -> None:
-        return None
+        self.done += advance
+        if self.echo is not None:
+            elapsed = time.perf_counter() - self.start
+            self.echo(f"[{self.done}/{self.total}] {self.current} done ({elapsed:.1f} s)")
+        self.current = description
 
 
 @contextmanager
-def _progress(show: bool) -> Iterator[Any]:
-    """A rich progress bar when ``show`` (it needs the ``cli`` extra), else a silent stand-in."""
-    if not show:
-        yield _NoProgress()
+def _progress(show: bool | Callable[[str], None]) -> Iterator[Any]:
+    """A progress display for ``show`` (see :func:`reproduce`'s ``progress``).
+
+    A rich bar when ``show`` is true (needs the ``cli`` extra), one line per stage through
+    ``show`` when it is a function (piped output), nothing when it is false.
+    """
+    if callable(show) or not show:
+        yield _LineProgress(show if callable(show) else None)
         return
     require("rich", "cli", "progress bars")
     from rich.progress import Progress
@@ -255,7 +271,7 @@ def reproduce(
     config: ReproductionConfig,
     out: str | os.PathLike[str],
     *,
-    progress: bool = False,
+    progress: bool | Callable[[str], None] = False,
     worlds: Sequence[Any] | None = None,
     goal_world: Any | None = None,
 ) -> ReproductionResult:
@@ -264,7 +280,8 @@ def reproduce(
     Args:
         config: The configuration.
         out: Output folder (created; existing files of the same names are replaced).
-        progress: Show a progress bar on the terminal.
+        progress: ``True``: a progress bar on the terminal (rich); a function: called with one
+            line per finished stage (for piped output); ``False``: silent.
         worlds: The randomised-experiment worlds; the paper's four by default.
         goal_world: The goal-bias world; the package's fifth world by default.
 
@@ -286,7 +303,7 @@ def reproduce(
     stages = [s for s in STAGES if config.figures or s != "figures"]
 
     with _progress(progress) as bar, _staging(Path(out)) as tmp:
-        task = bar.add_task(stages[0], total=len(stages))
+        task = bar.add_task(stages[0], total=len(stages))  # the bar names the running stage
         clock = [time.perf_counter()]
 
         def step(name: str) -> None:
