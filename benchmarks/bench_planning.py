@@ -51,6 +51,32 @@ def mdptoolbox_model(world: Gridworld) -> npt.NDArray[np.float64]:
     return transitions
 
 
+def compiled_against(world: Gridworld, thetas: npt.NDArray[np.float64], baseline: float) -> None:
+    """The numba DP backend (compiled extra) on the same parameters: compile, then per θ."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        print("numba backend: not installed (pip install 'csmisspec-theory[compiled]')")
+        return
+    from csmisspec_theory.worlds.gridworld.planning import GridworldPlanner
+
+    planner = GridworldPlanner(world, backend="numba")
+    start = time.perf_counter()
+    planner.trajectories(thetas[:2])  # first call: compile (or load the on-disk cache)
+    first = time.perf_counter() - start
+    seconds = best_of(lambda: planner.trajectories(thetas))
+    dp_only = best_of(lambda: [planner.solve(thetas[i : i + 163]) for i in range(0, 7200, 163)])
+    reference = GridworldPlanner(world, backend="numpy")
+    same = planner.trajectories(thetas) == reference.trajectories(thetas)
+    print(
+        f"numba backend: first call {first:.2f} s (compile or cache load); "
+        f"DP + rollout {seconds / len(thetas) * 1e6:.1f} us per theta, DP alone "
+        f"{dp_only / len(thetas) * 1e6:.1f} us per theta; "
+        f"{baseline / (seconds / len(thetas)):.0f}x pymdptoolbox; "
+        f"same trajectories as numpy: {same}"
+    )
+
+
 def main() -> None:
     import mdptoolbox.mdp
 
@@ -93,6 +119,7 @@ def main() -> None:
         f"{baseline * 1e3:.2f} ms per theta; max |V - ours| = {diff:.1e}"
     )
     print(f"speed-up per theta (M = 7,200): {baseline / ours_per_theta:.0f}x")
+    compiled_against(world, circle_prior(7200).thetas, baseline)
     prior = circle_prior()
     master_choice_set(world, prior)
     seconds = best_of(lambda: master_choice_set(world, prior), repeat=5)

@@ -14,6 +14,7 @@ taking at each step the first action (order N, NE, E, SE, S, SW, W, NW) whose va
 
 from __future__ import annotations
 
+import os
 import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -35,6 +36,7 @@ __all__ = [
     "DP_BACKENDS",
     "MASTER_SET_TOL",
     "GridworldPlanner",
+    "default_backend",
     "master_choice_set",
     "optimal_trajectories",
     "optimal_trajectory",
@@ -159,13 +161,37 @@ DP_BACKENDS: dict[str, DPBackend] = {"numpy": _numpy_dp}
 """The DP backends a :class:`GridworldPlanner` can use, by name.
 
 A backend fills the value tables in place (see ``_numpy_dp``); the rollout and its tie rule
-stay shared, so every backend gives the same trajectories. A compiled backend (numba) is added
-here under its own name; ``"numpy"`` is the reference and the default.
+stay shared, so every backend gives the same trajectories. ``"numpy"`` is the reference and the
+default; ``"numba"`` (the ``compiled`` extra, :mod:`~csmisspec_theory.worlds.gridworld.compiled`)
+registers itself on first use. The default of :func:`planner_for` is the environment variable
+``CSMISSPEC_DP_BACKEND`` when set.
 """
 
 
+RolloutBackend = Callable[[_Kernel, FloatArray, int, int, float], tuple[IntArray, IntArray]]
+
+
+def _backend(name: str) -> tuple[DPBackend, RolloutBackend]:
+    """The DP and rollout of the backend called ``name``, loading the compiled one on first use."""
+    if name == "numba" and name not in DP_BACKENDS:
+        from csmisspec_theory.worlds.gridworld.compiled import numba_dp, numba_rollout
+
+        DP_BACKENDS["numba"] = numba_dp
+        _ROLLOUTS["numba"] = numba_rollout
+    if name not in DP_BACKENDS:
+        raise InvalidArgumentError(
+            f"backend must be one of {sorted({*DP_BACKENDS, 'numba'})}, got {name!r}"
+        )
+    return DP_BACKENDS[name], _ROLLOUTS.get(name, _rollout)
+
+
+def default_backend() -> str:
+    """The DP backend planners use unless told otherwise: ``$CSMISSPEC_DP_BACKEND`` or numpy."""
+    return os.environ.get("CSMISSPEC_DP_BACKEND", "numpy") or "numpy"
+
+
 def _rollout(
-    kernel: _Kernel, entry: FloatArray, start: int, goal: int
+    kernel: _Kernel, entry: FloatArray, start: int, goal: int, tol: float = TIE_TOL
 ) -> tuple[IntArray, IntArray]:
     """Roll the optimal policy out of the value tables, SPEC §3's tie rule.
 
@@ -188,7 +214,7 @@ def _rollout(
         nxt = succ[current]  # (m, 8)
         q = entry[horizon - t][nxt, rows[:, None]]  # (m, 8)
         best = q.max(axis=1)
-        action = np.argmax(q >= (best - TIE_TOL)[:, None], axis=1)
+        action = np.argmax(q >= (best - tol)[:, None], axis=1)
         moved = nxt[rows, action]
         current = np.where(done, current, moved)
         states[:, t] = current
@@ -201,6 +227,9 @@ def _rollout(
     return states, lengths
 
 
+_ROLLOUTS: dict[str, RolloutBackend] = {"numpy": _rollout}
+
+
 class GridworldPlanner:
     """The gridworld's exact planner: batched finite-horizon DP, then the rollout (SPEC §3).
 
@@ -210,7 +239,8 @@ class GridworldPlanner:
 
     Args:
         world: The gridworld.
-        backend: A name in :data:`DP_BACKENDS` (``"numpy"``, the reference).
+        backend: A name in :data:`DP_BACKENDS` (``"numpy"``, the reference, or ``"numba"``);
+            ``None``: :func:`default_backend`.
         chunk_size: Parameters solved together; ``None`` keeps the tables near
             :data:`DEFAULT_CHUNK_BYTES`. It changes memory and speed, never the result.
 
@@ -222,14 +252,11 @@ class GridworldPlanner:
     """
 
     def __init__(
-        self, world: Gridworld, *, backend: str = "numpy", chunk_size: int | None = None
+        self, world: Gridworld, *, backend: str | None = None, chunk_size: int | None = None
     ) -> None:
         self.world = _check_world(world)
-        if backend not in DP_BACKENDS:
-            raise InvalidArgumentError(
-                f"backend must be one of {sorted(DP_BACKENDS)}, got {backend!r}"
-            )
-        self.backend = backend
+        self.backend = default_backend() if backend is None else backend
+        self._dp, self._rollout = _backend(self.backend)
         self.chunk = _chunk_rows(self.world, chunk_size)
         self._kernel = _kernel(self.world)
         self._workspace = np.empty(0, dtype=np.float64)
@@ -278,7 +305,7 @@ class GridworldPlanner:
         out: list[Trajectory] = []
         for lo in range(0, t.shape[0], self.chunk):
             entry, _ = self.solve(t[lo : lo + self.chunk])
-            states, lengths = _rollout(self._kernel, entry, start, goal)
+            states, lengths = self._rollout(self._kernel, entry, start, goal, TIE_TOL)
             for row, length in zip(states, lengths, strict=True):
                 path = row[: length + 1]
                 key = path.tobytes()
@@ -312,7 +339,7 @@ def planner_for(world: Gridworld, *, chunk_size: int | None = None) -> Gridworld
     if chunk_size is not None:
         return GridworldPlanner(w, chunk_size=chunk_size)
     planner = _PLANNERS.get(w)
-    if planner is None:
+    if planner is None or planner.backend != default_backend():
         planner = _PLANNERS[w] = GridworldPlanner(w)
     return planner
 
