@@ -121,6 +121,8 @@ nav:
       - Property-test your reward learner: how-to/property-test.md
       - Load your own lava map: how-to/lava-map.md
       - Run a large experiment: how-to/large-experiment.md
+      - Model a noisy or biased human: how-to/noisy-humans.md
+      - Make my learner robust: how-to/robust-learner.md
   - Explanation:
       - explanation/index.md
       - RRiC inference: explanation/rric.md
@@ -128,6 +130,8 @@ nav:
       - The symmetry theorem: explanation/symmetry.md
       - The worst case (B3): explanation/worst-case.md
       - Conventions: explanation/conventions.md
+      - Noisy and biased humans: explanation/humans.md
+      - Choice-set-robust inference: explanation/robust-inference.md
       - Architecture: explanation/architecture.md
   - Reference:
       - reference/index.md

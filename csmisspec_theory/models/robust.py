@@ -1,0 +1,496 @@
+r"""Choice-set-robust robot models: the robot doubts its assumed set (SPEC §6.4).
+
+The paper's robot takes ``C_R`` as the human's choice set. A robust robot puts a distribution
+``P(C)`` over the human's set and uses the mixture likelihood
+
+.. math::
+
+    P(c \mid \theta) = \sum_C P(C)\, P(c \mid \theta, C),
+    \qquad
+    P(c \mid \theta, C) = \frac{e^{\beta r_\theta(c)}}{\sum_{c' \in C} e^{\beta r_\theta(c')}}
+    \;[c \in C].
+
+Three forms, each a :class:`~csmisspec_theory.core.pipeline.RobotModel`:
+
+* :class:`CandidateSetsRobot`: an explicit list of candidate sets with weights (exact sum).
+* :class:`AvailabilityRobot`: independent availability: each element ``j`` of ``C_R`` is in the
+  human's set with probability ``p_j``. The ``2^{|C_R|-1}`` subsets are summed exactly by the
+  one-dimensional integral
+
+  .. math::
+
+      P(i \mid \theta) = p_i \int_0^\infty e^{-s}
+          \prod_{j \ne i} \bigl(1 - p_j + p_j e^{-s\, e^{\beta (r_j - r_i)}}\bigr)\, ds
+
+  (write ``w_i / Σ_S w_j = ∫ w_i e^{-t Σ_S w_j} dt`` and take the expectation over the
+  independent indicators). An empty set yields no observation, so ``Σ_i P(i | θ) = 1 − Π_j
+  (1 − p_j)``, a constant in ``θ``.
+* :class:`MarginalAvailabilityRobot`: a grid prior over a common ``p``, marginalised.
+
+**How the integral is computed** (:func:`availability_log_likelihoods`). Elements present with
+certainty (``p_j = 1``, the chosen one included) merge into the exponential kernel: with
+``A = Σ_{p_j = 1} w_j / w_i`` and ``t = A s``,
+
+.. math::
+
+    P(i \mid \theta) = \frac{p_i}{A} \int_0^\infty e^{-t}
+        \prod_{0 < p_j < 1} \bigl(1 - p_j + p_j e^{-b_j t}\bigr)\, dt,
+    \qquad b_j = w_j \big/ \textstyle\sum_{p_l = 1} w_l ,
+
+so ``log(p_i / A)`` is the ordinary log-likelihood of ``i`` in the certain subset (``p ≡ 1``
+gives the paper's posterior bit for bit) and the remaining integral ``J ∈ (0, 1]`` is computed
+by the trapezoid rule in ``u = log t`` on ``[−37, 3.7]`` with step ``1/4`` (163 nodes). The
+integrand is entire in ``u`` and bounded in the strip ``|Im u| < π/2``, so the rule converges
+geometrically (error ``≈ e^{−π²/h}``); the tails cost at most ``e^{−37}`` and ``e^{−40}``.
+Huge gaps ``β (r_j − r_i)`` only move a factor's step out of the window (its exponent is clipped
+before it can overflow). The tests check it against enumeration of all subsets to ``1e-10``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.core.beliefs import BeliefBatch, Prior, row_sum
+from csmisspec_theory.errors import (
+    ImpossibleObservationError,
+    InvalidArgumentError,
+    InvalidTypeError,
+)
+from csmisspec_theory.validation import check_beta, float_array, readonly
+
+__all__ = [
+    "AvailabilityRobot",
+    "CandidateSetsRobot",
+    "MarginalAvailabilityRobot",
+    "availability_log_likelihoods",
+    "candidate_log_likelihoods",
+    "robust_posterior",
+]
+
+FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
+IntArray = npt.NDArray[np.intp]
+
+# Trapezoid nodes in u = log t for J = ∫ e^{-t} Π (q_j + p_j e^{-b_j t}) dt.
+_U_LO, _U_HI, _U_STEP = -37.0, 3.7, 0.25
+_NODES: FloatArray = readonly(np.arange(_U_LO, _U_HI + 1e-12, _U_STEP))
+_T_NODES: FloatArray = readonly(np.exp(_NODES))  # t = e^u
+_KERNEL: FloatArray = readonly(_U_STEP * np.exp(_NODES - _T_NODES))  # h e^{u − e^u}
+_LOG_B_CLIP = 690.0  # e^{-b t} is 0 at every node past this; clipping keeps b·t finite
+
+
+def _finite_beta(beta: object, who: str) -> float:
+    b = check_beta(beta)
+    if math.isinf(b):
+        raise InvalidArgumentError(f"{who} needs a finite beta, got inf")
+    return b
+
+
+def _scaled(values: FloatArray, beta: float) -> FloatArray:
+    """``β · U``, refusing a product beyond the float range."""
+    with np.errstate(over="ignore", invalid="ignore", under="ignore"):
+        x: FloatArray = beta * values
+    if not np.all(np.isfinite(x)):
+        raise InvalidArgumentError(f"beta * values overflows float64 (beta={beta}); rescale them")
+    return x
+
+
+def _cases(members: npt.ArrayLike, chosen: npt.ArrayLike, n: int) -> tuple[BoolArray, IntArray]:
+    """Validate ``(P, n)`` masks and ``(P,)`` chosen master indices inside them."""
+    m = np.asarray(members)
+    c = np.asarray(chosen)
+    if m.dtype != np.bool_ or m.ndim != 2 or m.shape[1] != n:
+        raise InvalidArgumentError(f"members must be a boolean (P, {n}) array, got {m.shape}")
+    if c.shape != (m.shape[0],) or (c.size and not np.issubdtype(c.dtype, np.integer)):
+        raise InvalidArgumentError(f"chosen must be ({m.shape[0]},) integer indices")
+    c = c.astype(np.intp)
+    if np.any((c < 0) | (c >= n)):
+        raise InvalidArgumentError(f"chosen indices must lie in 0..{n - 1}, got {c.tolist()}")
+    if not np.all(m[np.arange(c.size), c]):
+        bad = int(np.flatnonzero(~m[np.arange(c.size), c])[0])
+        raise InvalidArgumentError(f"chosen[{bad}] = {c[bad]} is not a member of set {bad}")
+    return m, c
+
+
+def _boltzmann_loglik(x: FloatArray, members: BoolArray, chosen: IntArray) -> FloatArray:
+    """``log P(c_p | θ_k, C_p)`` ``(P, K)`` from ``x = β·U`` (log-sum-exp).
+
+    The arithmetic of the paper's kernel (``posterior_values_batch``), so a lone candidate gives
+    its bits (checked by the tests).
+    """
+    masked = np.where(members[:, None, :], x[None, :, :], -np.inf)  # (P, K, n)
+    top = masked.max(axis=2)
+    with np.errstate(under="ignore"):
+        total = row_sum(np.exp(masked - top[:, :, None]))
+        loglik: FloatArray = x[:, chosen].T - top - np.log(total)
+    return loglik
+
+
+def _normalise(loglik: FloatArray, weights: FloatArray) -> FloatArray:
+    """``B_k ∝ p_k exp(loglik_k)`` per row in log space (the paper kernel's arithmetic)."""
+    with np.errstate(under="ignore"):
+        with np.errstate(divide="ignore"):
+            logw = np.where(weights > 0, np.log(np.where(weights > 0, weights, 1.0)), -np.inf)
+        lp = loglik + logw[None, :]
+        unnorm = np.exp(lp - lp.max(axis=1, keepdims=True))
+        probs: FloatArray = unnorm / row_sum(unnorm)[:, None]
+    return probs
+
+
+def _values_for(values: npt.ArrayLike, prior: Prior) -> FloatArray:
+    if not isinstance(prior, Prior):
+        raise InvalidTypeError(f"prior must be a Prior, got {type(prior).__name__}")
+    u = float_array(values, "values", 2)
+    if u.shape[0] != prior.k:
+        raise InvalidArgumentError(
+            f"values must have K = {prior.k} rows (one per prior parameter), got {u.shape}"
+        )
+    return u
+
+
+def _log_weights(weights: npt.ArrayLike, count: int, name: str) -> FloatArray:
+    w = float_array(weights, name, 1)
+    if w.shape != (count,):
+        raise InvalidArgumentError(f"{name} must have shape ({count},), got {w.shape}")
+    if np.any(w < 0) or not w.sum() > 0:
+        raise InvalidArgumentError(f"{name} must be non-negative with a positive sum")
+    w = w / math.fsum(w.tolist())
+    with np.errstate(divide="ignore"):
+        out: FloatArray = np.log(w)
+    return out
+
+
+def _logsumexp_rows(terms: FloatArray) -> FloatArray:
+    """``log Σ_m exp(terms[m])`` over axis 0, with ``-inf`` for an all ``-inf`` column."""
+    top = terms.max(axis=0)
+    safe = np.where(np.isfinite(top), top, 0.0)
+    with np.errstate(under="ignore", divide="ignore"):
+        total = np.exp(terms - safe).sum(axis=0)
+        out: FloatArray = safe + np.log(total)
+    return np.where(np.isfinite(top), out, -np.inf)
+
+
+def candidate_log_likelihoods(
+    values: npt.ArrayLike,
+    sets: npt.ArrayLike,
+    weights: npt.ArrayLike,
+    chosen: npt.ArrayLike,
+    beta: float = 1.0,
+) -> FloatArray:
+    r"""``log Σ_C P(C) P(c_p | θ_k, C)`` for explicit candidate sets, ``(P, K)``.
+
+    Args:
+        values: Master value matrix ``U`` ``(K, n)``.
+        sets: Candidate sets as membership masks ``(M, n)``, each non-empty.
+        weights: ``P(C)`` ``(M,)``, non-negative (normalised here).
+        chosen: Chosen master indices ``(P,)``.
+        beta: Finite rationality ``β ≥ 0``.
+
+    Returns:
+        Log-likelihoods ``(P, K)``; ``-inf`` where no candidate with weight holds the choice.
+
+    Raises:
+        InvalidArgumentError: For masks of the wrong shape, an empty candidate, bad weights,
+            chosen indices out of range or a bad ``beta``.
+
+    Examples:
+        >>> U = [[0.0, 1.0, 2.0]]
+        >>> ll = candidate_log_likelihoods(U, [[1, 1, 0], [1, 1, 1]], [0.5, 0.5], [1], 0.0)
+        >>> round(float(np.exp(ll[0, 0])), 6)  # (1/2 + 1/3) / 2
+        0.416667
+    """
+    u = float_array(values, "values", 2)
+    n = u.shape[1]
+    s = np.asarray(sets).astype(bool) if np.asarray(sets).dtype != np.bool_ else np.asarray(sets)
+    if s.ndim != 2 or s.shape[1] != n or s.shape[0] == 0:
+        raise InvalidArgumentError(f"sets must have shape (M, {n}) with M >= 1, got {s.shape}")
+    if not np.all(s.any(axis=1)):
+        raise InvalidArgumentError("every candidate set must be non-empty")
+    logw = _log_weights(weights, s.shape[0], "weights")
+    c = np.asarray(chosen)
+    if c.ndim != 1 or (c.size and not np.issubdtype(c.dtype, np.integer)):
+        raise InvalidArgumentError("chosen must be a one-dimensional array of integer indices")
+    c = c.astype(np.intp)
+    if np.any((c < 0) | (c >= n)):
+        raise InvalidArgumentError(f"chosen indices must lie in 0..{n - 1}, got {c.tolist()}")
+    x = _scaled(u, _finite_beta(beta, "candidate_log_likelihoods"))
+    parts = []
+    for m in range(s.shape[0]):
+        inside = s[m, c]  # (P,)
+        masks = np.repeat(s[m][None, :], c.size, axis=0)
+        masks[~inside] = True  # placeholder set for cases outside: their term is -inf below
+        ll = _boltzmann_loglik(x, masks, c)
+        ll[~inside] = -np.inf
+        parts.append(ll + logw[m])
+    return _logsumexp_rows(np.stack(parts))
+
+
+def _availability(p: npt.ArrayLike | float, n: int) -> FloatArray:
+    arr = np.asarray(p, dtype=np.float64)
+    if arr.ndim == 0:
+        arr = np.full(n, float(arr))
+    if arr.shape != (n,) or not np.all(np.isfinite(arr)) or np.any((arr < 0) | (arr > 1)):
+        raise InvalidArgumentError(
+            f"p must be a probability or an (n = {n},) array of probabilities in [0, 1]"
+        )
+    return arr
+
+
+def availability_log_likelihoods(
+    values: npt.ArrayLike,
+    members: npt.ArrayLike,
+    chosen: npt.ArrayLike,
+    p: npt.ArrayLike | float,
+    beta: float = 1.0,
+) -> FloatArray:
+    r"""``log P(c_p | θ_k)`` under independent availability within ``C_R``, ``(P, K)``.
+
+    Each element ``j`` of the set ``members[p]`` is available with probability ``p_j``
+    independently; the human picks from the available ones (Boltzmann, ``β``). The integral of
+    the module docstring, vectorised over ``θ``.
+
+    Args:
+        values: Master value matrix ``U`` ``(K, n)``.
+        members: The assumed sets ``C_R`` ``(P, n)``, boolean.
+        chosen: Chosen master indices ``(P,)``, inside their sets.
+        p: Availability, a probability or ``(n,)`` over the master elements.
+        beta: Finite rationality ``β ≥ 0``.
+
+    Returns:
+        Log-likelihoods ``(P, K)`` (``-inf`` where ``p`` of the choice is 0).
+
+    Raises:
+        InvalidArgumentError: For bad shapes, probabilities outside ``[0, 1]``, a chosen element
+            outside its set, or ``β = inf`` (not supported: use :class:`CandidateSetsRobot`).
+
+    Examples:
+        Two options of equal value, the other present with probability 1/2:
+        ``P = 1/2 · 1 + 1/2 · 1/2 = 3/4``.
+
+        >>> ll = availability_log_likelihoods([[0.0, 0.0]], [[True, True]], [0], [1.0, 0.5])
+        >>> round(float(np.exp(ll[0, 0])), 12)
+        0.75
+    """
+    u = float_array(values, "values", 2)
+    n = u.shape[1]
+    m, c = _cases(members, chosen, n)
+    x = _scaled(u, _finite_beta(beta, "independent availability"))
+    pa = _availability(p, n)
+    rows = np.arange(c.size)
+    one_hot = np.zeros_like(m)
+    one_hot[rows, c] = True
+    certain = (m & (pa[None, :] == 1.0)) | one_hot  # the chosen element is present
+    uncertain = m & (pa[None, :] > 0.0) & (pa[None, :] < 1.0) & ~one_hot
+    with np.errstate(divide="ignore"):
+        log_pi = np.log(pa[c])  # (P,)
+    base = _boltzmann_loglik(x, certain, c)  # log(w_i / Σ_certain w) = log(1 / A), (P, K)
+    out = base + log_pi[:, None]
+    for r in np.flatnonzero(uncertain.any(axis=1)):
+        out[r] += _log_tail_integral(x, certain[r], uncertain[r], pa)
+    return out
+
+
+def _log_tail_integral(
+    x: FloatArray, certain: BoolArray, uncertain: BoolArray, pa: FloatArray
+) -> FloatArray:
+    """``log J`` ``(K,)`` of one case: ``J = ∫ e^{-t} Π_j (q_j + p_j e^{-b_j t}) dt``."""
+    xc = x[:, certain]
+    top = xc.max(axis=1, keepdims=True)
+    lse = top[:, 0] + np.log(np.exp(xc - top).sum(axis=1))  # (K,)
+    log_b = np.minimum(x[:, uncertain] - lse[:, None], _LOG_B_CLIP)  # (K, J)
+    pj = pa[uncertain]
+    with np.errstate(under="ignore"):
+        decay = np.exp(-np.exp(log_b)[:, :, None] * _T_NODES[None, None, :])  # (K, J, M)
+        factors = (1.0 - pj)[None, :, None] + pj[None, :, None] * decay
+        integrand = np.prod(factors, axis=1)  # (K, M), each in [Π q_j, 1]
+        total = integrand @ _KERNEL
+    out: FloatArray = np.log(total)
+    return out
+
+
+def robust_posterior(loglik: npt.ArrayLike, prior: Prior) -> BeliefBatch:
+    """Beliefs from log-likelihoods ``(P, K)``: ``B_k ∝ p_k exp(loglik_k)`` in log space.
+
+    Raises:
+        ImpossibleObservationError: For a row whose likelihood is zero under every parameter
+            with prior mass.
+
+    Examples:
+        >>> b = robust_posterior([[0.0, np.log(3.0)]], Prior([[0.0], [1.0]]))
+        >>> b.probs.tolist()
+        [[0.25, 0.75]]
+    """
+    ll = float_array(loglik, "loglik", 2) if np.all(np.isfinite(loglik)) else np.asarray(loglik)
+    if ll.ndim != 2 or ll.shape[1] != prior.k or np.any(np.isnan(ll)) or np.any(ll == np.inf):
+        raise InvalidArgumentError(f"loglik must be a (P, {prior.k}) array of log-likelihoods")
+    possible = np.isfinite(ll) & (prior.weights[None, :] > 0)
+    if not np.all(possible.any(axis=1)):
+        bad = int(np.flatnonzero(~possible.any(axis=1))[0])
+        raise ImpossibleObservationError(
+            f"case {bad}: the observation has zero likelihood under every parameter with prior "
+            "mass (the chosen element is in no candidate set with weight)"
+        )
+    return BeliefBatch(readonly(_normalise(ll, prior.weights)), prior.thetas)
+
+
+@dataclass(frozen=True, eq=False)
+class CandidateSetsRobot:
+    r"""A robot with an explicit distribution over the human's choice set (SPEC §6.4).
+
+    ``P(c | θ) = Σ_C P(C) P(c | θ, C)`` over fixed candidate sets of the master set; the
+    pipeline's ``members`` (the assumed set) is not used: the candidates replace it. A list
+    holding only ``C_R`` gives :class:`~csmisspec_theory.models.robots.BoltzmannRobot`'s
+    posterior bit for bit. Pass the correctly specified model as ``reference_model``.
+
+    Attributes:
+        sets: Candidate masks over the master set ``(M, n)``.
+        weights: ``P(C)`` ``(M,)`` (uniform when ``None``).
+        beta: Finite rationality ``β ≥ 0``.
+
+    Examples:
+        >>> robot = CandidateSetsRobot([[True, True, False], [True, True, True]])
+        >>> b = robot.beliefs(np.array([[0.0, 1.0, 2.0], [0.0, -1.0, -2.0]]),
+        ...                   np.ones((1, 3), bool), np.array([1]), Prior([[1.0], [-1.0]]))
+        >>> b.probs.round(4).tolist()
+        [[0.6551, 0.3449]]
+
+        By hand: ``(e/(1+e) + e/(1+e+e²)) / 2 = 0.4879`` under ``θ = 1`` and ``0.2568`` under
+        ``θ = −1``.
+    """
+
+    sets: npt.ArrayLike
+    weights: npt.ArrayLike | None = None
+    beta: float = 1.0
+
+    def __post_init__(self) -> None:
+        s = np.asarray(self.sets)
+        if s.dtype != np.bool_ or s.ndim != 2 or s.shape[0] == 0 or not np.all(s.any(axis=1)):
+            raise InvalidArgumentError(
+                "sets must be a non-empty (M, n) boolean array of non-empty membership masks"
+            )
+        w = np.full(s.shape[0], 1.0) if self.weights is None else self.weights
+        _log_weights(w, s.shape[0], "weights")
+        object.__setattr__(self, "sets", readonly(s.copy()))
+        object.__setattr__(self, "weights", readonly(float_array(w, "weights", 1).copy()))
+        object.__setattr__(self, "beta", _finite_beta(self.beta, "CandidateSetsRobot"))
+
+    def log_likelihoods(self, values: npt.ArrayLike, chosen: npt.ArrayLike) -> FloatArray:
+        """``log P(c_p | θ_k)`` ``(P, K)`` (:func:`candidate_log_likelihoods`)."""
+        assert self.weights is not None  # set in __post_init__
+        return candidate_log_likelihoods(values, self.sets, self.weights, chosen, self.beta)
+
+    def beliefs(
+        self, values: FloatArray, members: BoolArray, chosen: IntArray, prior: Prior
+    ) -> BeliefBatch:
+        """The robust posteriors of the cases (``members`` is not used)."""
+        u = _values_for(values, prior)
+        if np.asarray(self.sets).shape[1] != u.shape[1]:
+            raise InvalidArgumentError(
+                f"the candidate sets cover {np.asarray(self.sets).shape[1]} master elements, "
+                f"values has {u.shape[1]}"
+            )
+        return robust_posterior(self.log_likelihoods(u, chosen), prior)
+
+
+@dataclass(frozen=True, eq=False)
+class AvailabilityRobot:
+    r"""A robot that believes each element of ``C_R`` is available with probability ``p_j``.
+
+    The likelihood is :func:`availability_log_likelihoods` (exact, by the integral of SPEC
+    §6.4); ``p ≡ 1`` is the paper's robot bit for bit.
+
+    Attributes:
+        p: Availability: a probability for every element, or ``(n,)`` over the master set.
+        beta: Finite rationality ``β ≥ 0``.
+
+    Examples:
+        >>> robot = AvailabilityRobot(0.5)
+        >>> b = robot.beliefs(np.array([[0.0, 1.0], [0.0, -1.0]]), np.ones((1, 2), bool),
+        ...                   np.array([0]), Prior([[1.0], [-1.0]]))
+        >>> b.probs.round(4).tolist()
+        [[0.423, 0.577]]
+
+        By hand: ``P(0 | θ) = ½ (½ + ½ / (1 + e^{±1}))``, i.e. 0.31724 and 0.43276.
+    """
+
+    p: npt.ArrayLike | float = 0.9
+    beta: float = 1.0
+
+    def __post_init__(self) -> None:
+        arr = np.asarray(self.p, dtype=np.float64)
+        if arr.ndim > 1 or not np.all(np.isfinite(arr)) or np.any((arr < 0) | (arr > 1)):
+            raise InvalidArgumentError(f"p must hold probabilities in [0, 1], got {self.p!r}")
+        b = _finite_beta(self.beta, "AvailabilityRobot")
+        object.__setattr__(self, "p", float(arr) if arr.ndim == 0 else readonly(arr.copy()))
+        object.__setattr__(self, "beta", b)
+
+    def log_likelihoods(
+        self, values: npt.ArrayLike, members: npt.ArrayLike, chosen: npt.ArrayLike
+    ) -> FloatArray:
+        """``log P(c_p | θ_k)`` ``(P, K)`` (:func:`availability_log_likelihoods`)."""
+        return availability_log_likelihoods(values, members, chosen, self.p, self.beta)
+
+    def beliefs(
+        self, values: FloatArray, members: BoolArray, chosen: IntArray, prior: Prior
+    ) -> BeliefBatch:
+        """The robust posteriors of the cases."""
+        u = _values_for(values, prior)
+        return robust_posterior(self.log_likelihoods(u, members, chosen), prior)
+
+
+@dataclass(frozen=True, eq=False)
+class MarginalAvailabilityRobot:
+    r"""Independent availability with a common ``p`` drawn from a grid prior, marginalised.
+
+    ``P(c | θ) = Σ_g π_g P_{p_g}(c | θ)`` (log-sum-exp over the grid).
+
+    Attributes:
+        grid: Availability values ``p_g`` in ``[0, 1]``, ``(G,)``.
+        weights: Prior weights ``π_g`` ``(G,)`` (uniform when ``None``).
+        beta: Finite rationality ``β ≥ 0``.
+
+    Examples:
+        >>> robot = MarginalAvailabilityRobot((0.5, 1.0))
+        >>> ll = robot.log_likelihoods([[0.0, 0.0]], [[True, True]], [0])
+        >>> round(float(np.exp(ll[0, 0])), 12)  # (3/4 · 1/2 + 1/2) / 2, with p_i = p too
+        0.4375
+    """
+
+    grid: Sequence[float] = (0.5, 0.7, 0.9, 1.0)
+    weights: Sequence[float] | None = None
+    beta: float = 1.0
+
+    def __post_init__(self) -> None:
+        g = float_array(self.grid, "grid", 1)
+        if g.size == 0 or np.any((g < 0) | (g > 1)):
+            raise InvalidArgumentError(f"grid must hold probabilities in [0, 1], got {self.grid}")
+        w = np.full(g.size, 1.0) if self.weights is None else self.weights
+        _log_weights(w, g.size, "weights")
+        b = _finite_beta(self.beta, "MarginalAvailabilityRobot")
+        object.__setattr__(self, "grid", tuple(float(v) for v in g))
+        object.__setattr__(self, "weights", tuple(float(v) for v in np.asarray(w, float)))
+        object.__setattr__(self, "beta", b)
+
+    def log_likelihoods(
+        self, values: npt.ArrayLike, members: npt.ArrayLike, chosen: npt.ArrayLike
+    ) -> FloatArray:
+        """``log Σ_g π_g P_{p_g}(c_p | θ_k)`` ``(P, K)``."""
+        assert self.weights is not None  # set in __post_init__
+        logw = _log_weights(self.weights, len(self.grid), "weights")
+        parts = [
+            availability_log_likelihoods(values, members, chosen, p, self.beta) + lw
+            for p, lw in zip(self.grid, logw, strict=True)
+        ]
+        return _logsumexp_rows(np.stack(parts))
+
+    def beliefs(
+        self, values: FloatArray, members: BoolArray, chosen: IntArray, prior: Prior
+    ) -> BeliefBatch:
+        """The robust posteriors of the cases."""
+        u = _values_for(values, prior)
+        return robust_posterior(self.log_likelihoods(u, members, chosen), prior)
