@@ -243,5 +243,42 @@ def verify(require_all: bool) -> None:
     click.echo(f"{total - rep.skipped} of {total} checks passed, none failed{note}.")
 
 
+_EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"
+
+
+@main.command(
+    context_settings={"ignore_unknown_options": True, "allow_interspersed_args": False},
+    add_help_option=False,
+)
+@click.argument("name", required=False)
+@click.argument("args", nargs=-1, type=click.UNPROCESSED)
+@_user_errors
+def experiment(name: str | None, args: tuple[str, ...]) -> None:
+    """Run a script of experiments/ with its own options (from a source checkout).
+
+    Without NAME, list the scripts; `csmisspec experiment NAME --help` shows a script's options.
+    """
+    import runpy
+
+    scripts = sorted(p.stem.replace("_", "-") for p in _EXPERIMENTS.glob("*.py"))
+    if not scripts:
+        raise click.ClickException(
+            "no experiments/ folder beside the package: the scripts ship with the source "
+            "checkout, not with the wheel"
+        )
+    if name is None or name in ("-h", "--help"):
+        click.echo("Experiment scripts (csmisspec experiment NAME [OPTIONS]):")
+        for script in scripts:
+            click.echo(f"  {script}")
+        return
+    if name.replace("_", "-") not in scripts:
+        raise click.ClickException(
+            f"unknown experiment {name!r}; expected one of: {', '.join(scripts)}"
+        )
+    path = _EXPERIMENTS / f"{name.replace('-', '_')}.py"
+    sys.argv = [str(path), *args]
+    runpy.run_path(str(path), run_name="__main__")
+
+
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())
