@@ -30,7 +30,9 @@ from csmisspec_theory.reproduction.runs import RandomizedRun
 from csmisspec_theory.reproduction.setup import WorldSetup, evaluate_setup, pair_masks
 from csmisspec_theory.reproduction.statistics import (
     bootstrap_interval,
+    bootstrap_statistics,
     median_rows,
+    p95_rows,
     summary_stats,
 )
 
@@ -303,9 +305,9 @@ def p95_difference_interval(
     x: FloatArray, y: FloatArray, rng: np.random.Generator, n_boot: int
 ) -> list[float]:
     """95% percentile-bootstrap interval of ``p95(x) − p95(y)`` (independent resamples)."""
-    idx_x = rng.integers(0, x.size, size=(n_boot, x.size))
-    idx_y = rng.integers(0, y.size, size=(n_boot, y.size))
-    diff = np.percentile(x[idx_x], 95, axis=1) - np.percentile(y[idx_y], 95, axis=1)
+    diff = bootstrap_statistics(x, p95_rows, rng, n_boot) - bootstrap_statistics(
+        y, p95_rows, rng, n_boot
+    )
     lo, hi = np.percentile(diff, [2.5, 97.5])
     return [float(lo), float(hi)]
 

@@ -8,7 +8,13 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["bootstrap_interval", "median_rows", "p95_rows", "summary_stats"]
+__all__ = [
+    "bootstrap_interval",
+    "bootstrap_statistics",
+    "median_rows",
+    "p95_rows",
+    "summary_stats",
+]
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -42,13 +48,36 @@ def bootstrap_interval(
 ) -> tuple[float, float]:
     """Percentile bootstrap 95% interval (2.5–97.5%) of ``stat``, over ``n`` resamples.
 
-    ``stat`` maps an ``(n, len(x))`` array of resamples (drawn with replacement from ``rng``)
-    to one value per row.
+    ``stat`` maps an ``(r, len(x))`` array of resamples (drawn with replacement from ``rng``)
+    to one value per row. The resamples are drawn in blocks of rows, which consumes the
+    generator exactly as one ``(n, len(x))`` draw would (same numbers), in bounded memory.
     """
-    idx = rng.integers(0, x.size, size=(n, x.size))
-    values = stat(x[idx])
+    values = bootstrap_statistics(x, stat, rng, n)
     lo, hi = np.percentile(values, [2.5, 97.5])
     return float(lo), float(hi)
+
+
+def bootstrap_statistics(
+    x: FloatArray, stat: Callable[[FloatArray], FloatArray], rng: np.random.Generator, n: int
+) -> FloatArray:
+    """``stat`` of ``n`` bootstrap resamples of ``x``, drawn in memory-bounded blocks of rows.
+
+    Examples:
+        >>> g = np.random.default_rng(0)
+        >>> bootstrap_statistics(np.array([1.0, 2.0]), median_rows, g, 3).shape
+        (3,)
+    """
+    size = max(int(x.size), 1)
+    block = max(1, _BLOCK_ELEMENTS // size)
+    parts = []
+    for lo in range(0, n, block):
+        idx = rng.integers(0, x.size, size=(min(block, n - lo), x.size))
+        parts.append(stat(x[idx]))
+    return np.concatenate(parts) if parts else np.zeros(0)
+
+
+_BLOCK_ELEMENTS = 2**21
+"""Resampled values held at once by a bootstrap (16 MiB of float64)."""
 
 
 def median_rows(a: FloatArray) -> FloatArray:
