@@ -5,6 +5,13 @@ A new feedback type is one module in this folder that builds
 :func:`register_feedback`, plus its import line below.
 """
 
+from csmisspec_theory.feedback import (
+    comparison,  # noqa: F401  (registers "comparison")
+    correction,  # noqa: F401  (registers "correction")
+    estop,  # noqa: F401  (registers "estop")
+    ranking,  # noqa: F401  (registers "ranking")
+    world_state,  # noqa: F401  (registers "world_state")
+)
 from csmisspec_theory.feedback.demonstration import (  # registers "demonstration"
     DEMONSTRATION,
     EVALUATION_TOL,
