@@ -280,5 +280,16 @@ def experiment(name: str | None, args: tuple[str, ...]) -> None:
     runpy.run_path(str(path), run_name="__main__")
 
 
+def _register_sweeps() -> None:
+    """Add ``sweep`` and ``sweep-report`` (their module imports dask only when a sweep runs)."""
+    from csmisspec_theory.sweeps.cli import sweep, sweep_report_command
+
+    main.add_command(sweep)
+    main.add_command(sweep_report_command)
+
+
+_register_sweeps()
+
+
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())

@@ -1,0 +1,342 @@
+"""A sweep's configuration: the grid of factors, tuples per cell, task size, output folder.
+
+A sweep is read from a TOML file (:func:`load_config`) into a frozen, validated
+:class:`SweepConfig`. Every bad field gives one line naming the field, the bad value and what is
+expected. The factors are a registry (:data:`FACTORS`): a factor that joins the sweep (feedback
+type, human model, robust arm, β_H …) is one entry there and one use in
+:func:`csmisspec_theory.sweeps.run.compute_task`; :data:`PLANNED_FACTORS` names those announced
+but not yet available, so a config naming them gets a clear error instead of a silent ignore.
+
+An example file (``docs/examples/sweep.toml``)::
+
+    [sweep]
+    tuples = 400            # tuples per cell (a cell = one value of every factor)
+    tuples_per_task = 200   # tuples evaluated by one task (about a second of work)
+    output = "sweep-results"
+
+    [grid]
+    world = [0, 1, 2, 3]    # paper world indices, or lava files (paths relative to this file)
+    class = ["A1", "A2", "A3", "B2", "B3"]
+    beta = [0.5, 1.0, 2.0]
+    k = [72]
+    seed = [0]
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from csmisspec_theory.core.choices import PAPER_CLASSES
+from csmisspec_theory.errors import CsMisspecError, InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.validation import is_real
+from csmisspec_theory.worlds.gridworld import PAPER_SEEDS
+
+__all__ = [
+    "FACTORS",
+    "PLANNED_FACTORS",
+    "SweepConfig",
+    "load_config",
+    "parse_config",
+]
+
+World = int | str
+"""A world factor's value: a paper world index (``0`` … ``3``) or a lava file's path."""
+
+_MAX_TUPLES_PER_TASK = 1_000_000
+
+
+def _int(value: Any, where: str, *, minimum: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise InvalidTypeError(f"{where} must be an integer, got {value!r}")
+    if value < minimum:
+        raise InvalidArgumentError(f"{where} must be at least {minimum}, got {value}")
+    return value
+
+
+def _world(value: Any, where: str) -> World:
+    if isinstance(value, bool) or not isinstance(value, int | str):
+        raise InvalidTypeError(
+            f"{where} must be a paper world index or a lava file path, got {value!r}"
+        )
+    if isinstance(value, int) and not 0 <= value < len(PAPER_SEEDS):
+        raise InvalidArgumentError(
+            f"{where} must be a paper world index 0 to {len(PAPER_SEEDS) - 1}, got {value}"
+        )
+    if isinstance(value, str) and not value.strip():
+        raise InvalidArgumentError(f"{where} must be a lava file path, got an empty string")
+    return value
+
+
+def _class(value: Any, where: str) -> str:
+    names = [str(c) for c in PAPER_CLASSES]
+    if value not in names:
+        raise InvalidArgumentError(f"{where} must be one of {' '.join(names)}, got {value!r}")
+    return str(value)
+
+
+def _beta(value: Any, where: str) -> float:
+    if not is_real(value):
+        raise InvalidTypeError(f"{where} must be a real number, got {value!r}")
+    b = float(value)
+    if math.isnan(b) or b < 0:
+        raise InvalidArgumentError(f"{where} must be a non-negative number or inf, got {value!r}")
+    return b
+
+
+def _k(value: Any, where: str) -> int:
+    return _int(value, where, minimum=3)
+
+
+def _seed(value: Any, where: str) -> int:
+    return _int(value, where, minimum=0)
+
+
+@dataclass(frozen=True)
+class Factor:
+    """One factor of the grid.
+
+    Attributes:
+        name: Its key under ``[grid]`` and its column in the results.
+        attribute: The :class:`SweepConfig` field holding its values.
+        parse: Checks and normalises one value (``parse(value, "grid.NAME[i]")``).
+        default: The values used when the config omits the factor.
+        help: One line for the docs.
+    """
+
+    name: str
+    attribute: str
+    parse: Callable[[Any, str], Any]
+    default: tuple[Any, ...]
+    help: str
+
+
+FACTORS: dict[str, Factor] = {
+    f.name: f
+    for f in (
+        Factor("world", "worlds", _world, (0, 1, 2, 3),
+               "paper world indices 0–3, or lava files (horizon 35)"),
+        Factor("class", "classes", _class, tuple(str(c) for c in PAPER_CLASSES),
+               "misspecification classes A1 A2 A3 B2 B3"),
+        Factor("beta", "betas", _beta, (1.0,), "Boltzmann rationality β (robot and human)"),
+        Factor("k", "ks", _k, (72,), "size K of the circle prior"),
+        Factor("seed", "seeds", _seed, (0,), "replicate seeds"),
+    )
+}  # fmt: skip
+"""The factors a sweep's grid can vary, by their ``[grid]`` key, in column order."""
+
+PLANNED_FACTORS: dict[str, str] = {
+    "feedback": "feedback types (issue: feedback types beyond demonstrations)",
+    "human": "human models (issue: human models)",
+    "beta_h": "the human's own β (issue: human models)",
+    "arm": "robust-inference arms (issue: robust inference)",
+}
+"""Factors announced in SPEC §6.5 that a sweep cannot vary yet, with the issue that adds them."""
+
+_SWEEP_KEYS = ("tuples", "tuples_per_task", "output")
+
+
+@dataclass(frozen=True)
+class SweepConfig:
+    """A sweep: the grid of factors, tuples per cell, task size and output folder.
+
+    A *cell* is one value of every factor; each cell gets ``tuples`` tuples of its class, split
+    into tasks of at most ``tuples_per_task`` tuples. Build it with :func:`load_config` (from a
+    TOML file) or directly; ``__post_init__`` validates and normalises every field.
+
+    Attributes:
+        worlds: Paper world indices or lava file paths (absolute, or relative to ``base``).
+        classes: Class codes, e.g. ``("A1", "B3")``.
+        betas: Rationalities ``β`` (used by the robot's inference and the human model).
+        ks: Circle-prior sizes ``K``.
+        seeds: Replicate seeds.
+        tuples: Tuples per cell (at least 1).
+        tuples_per_task: Tuples per task (at least 1).
+        output: The results folder (absolute, or relative to ``base``).
+        base: The folder relative paths are resolved against (the config file's folder).
+
+    Raises:
+        InvalidArgumentError: For an empty or duplicated factor, or a value out of range.
+        InvalidTypeError: For a value of the wrong type.
+
+    Examples:
+        >>> c = SweepConfig(worlds=(0,), classes=("A1", "B2"), betas=(1.0, 2.0), tuples=10,
+        ...                 output="out")
+        >>> c.cells, c.tasks_per_cell, len(c.config_hash)
+        (4, 1, 64)
+    """
+
+    worlds: tuple[World, ...] = FACTORS["world"].default
+    classes: tuple[str, ...] = FACTORS["class"].default
+    betas: tuple[float, ...] = FACTORS["beta"].default
+    ks: tuple[int, ...] = FACTORS["k"].default
+    seeds: tuple[int, ...] = FACTORS["seed"].default
+    tuples: int = 200
+    tuples_per_task: int = 200
+    output: str | Path = "sweep-results"
+    base: Path = field(default=Path("."), compare=False)
+
+    def __post_init__(self) -> None:
+        for factor in FACTORS.values():
+            raw = getattr(self, factor.attribute)
+            values = _factor_values(factor, raw)
+            object.__setattr__(self, factor.attribute, values)
+        _int(self.tuples, "sweep.tuples", minimum=1)
+        _int(self.tuples_per_task, "sweep.tuples_per_task", minimum=1)
+        if self.tuples_per_task > _MAX_TUPLES_PER_TASK:
+            raise InvalidArgumentError(
+                f"sweep.tuples_per_task must be at most {_MAX_TUPLES_PER_TASK}, "
+                f"got {self.tuples_per_task}"
+            )
+        if not isinstance(self.output, str | Path) or not str(self.output).strip():
+            raise InvalidTypeError(f"sweep.output must be a folder path, got {self.output!r}")
+        object.__setattr__(self, "base", Path(self.base))
+
+    @property
+    def folder(self) -> Path:
+        """The results folder, resolved against :attr:`base`."""
+        return self.base / Path(self.output)
+
+    def world_path(self, world: World) -> Path:
+        """A lava world's file, resolved against :attr:`base`."""
+        return self.base / Path(str(world))
+
+    @property
+    def cells(self) -> int:
+        """The number of cells of the grid (the product of the factors' sizes)."""
+        return math.prod(len(getattr(self, f.attribute)) for f in FACTORS.values())
+
+    @property
+    def tasks_per_cell(self) -> int:
+        """Tasks per cell: ``ceil(tuples / tuples_per_task)``."""
+        return -(-self.tuples // self.tuples_per_task)
+
+    def identity(self) -> dict[str, Any]:
+        """What determines the results (JSON-able): the grid, tuples, task size, lava digests.
+
+        The output folder is not part of it (moving a sweep does not change it); a lava file is
+        represented by its path and the SHA-256 of its bytes, so editing the file changes the
+        sweep.
+        """
+        grid: dict[str, Any] = {
+            name: list(getattr(self, f.attribute)) for name, f in FACTORS.items()
+        }
+        lava = {}
+        for w in self.worlds:
+            if isinstance(w, str):
+                path = self.world_path(w)
+                try:
+                    lava[w] = hashlib.sha256(path.read_bytes()).hexdigest()
+                except OSError as exc:
+                    raise InvalidArgumentError(
+                        f"grid.world: cannot read lava file {str(path)!r}: {exc.strerror or exc}"
+                    ) from None
+        return {
+            "grid": grid,
+            "tuples": self.tuples,
+            "tuples_per_task": self.tuples_per_task,
+            "lava_sha256": lava,
+            "format": 1,
+        }
+
+    @property
+    def config_hash(self) -> str:
+        """SHA-256 of :meth:`identity` as canonical JSON: a sweep's fingerprint."""
+        text = json.dumps(self.identity(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _factor_values(factor: Factor, raw: Any) -> tuple[Any, ...]:
+    where = f"grid.{factor.name}"
+    if isinstance(raw, str | bytes) or not isinstance(raw, Sequence):
+        raise InvalidTypeError(f"{where} must be a list of values, got {raw!r}")
+    if len(raw) == 0:
+        raise InvalidArgumentError(f"{where} is empty; give at least one value")
+    values = tuple(factor.parse(v, f"{where}[{i}]") for i, v in enumerate(raw))
+    if len(set(values)) < len(values):
+        dup = next(v for v in values if values.count(v) > 1)
+        raise InvalidArgumentError(f"{where} names {dup!r} twice; give each value once")
+    return values
+
+
+def parse_config(data: Mapping[str, Any], *, base: Path = Path(".")) -> SweepConfig:
+    """Build a :class:`SweepConfig` from parsed TOML (``{"sweep": {...}, "grid": {...}}``).
+
+    Args:
+        data: The parsed document.
+        base: The folder relative paths are resolved against.
+
+    Returns:
+        The validated configuration.
+
+    Raises:
+        InvalidArgumentError: For an unknown table, key or factor, or a bad value.
+        InvalidTypeError: For a value of the wrong type.
+
+    Examples:
+        >>> parse_config({"grid": {"world": [1], "beta": [0.5]}, "sweep": {"tuples": 4}}).betas
+        (0.5,)
+        >>> parse_config({"grid": {"colour": [1]}})
+        Traceback (most recent call last):
+        ...
+        csmisspec_theory.errors.InvalidArgumentError: grid: unknown factor 'colour'; known factors: world class beta k seed
+    """  # noqa: E501
+    unknown = sorted(set(data) - {"sweep", "grid"})
+    if unknown:
+        raise InvalidArgumentError(
+            f"unknown table [{unknown[0]}]; a sweep config has [sweep] and [grid]"
+        )
+    sweep = data.get("sweep", {})
+    grid = data.get("grid", {})
+    for name, table in (("sweep", sweep), ("grid", grid)):
+        if not isinstance(table, Mapping):
+            raise InvalidTypeError(f"[{name}] must be a table, got {table!r}")
+    for key in grid:
+        if key in PLANNED_FACTORS:
+            raise InvalidArgumentError(
+                f"grid: factor {key!r} is not available yet ({PLANNED_FACTORS[key]}); "
+                f"known factors: {' '.join(FACTORS)}"
+            )
+        if key not in FACTORS:
+            raise InvalidArgumentError(
+                f"grid: unknown factor {key!r}; known factors: {' '.join(FACTORS)}"
+            )
+    for key in sweep:
+        if key not in _SWEEP_KEYS:
+            raise InvalidArgumentError(
+                f"sweep: unknown key {key!r}; known keys: {' '.join(_SWEEP_KEYS)}"
+            )
+    kwargs: dict[str, Any] = {FACTORS[k].attribute: v for k, v in grid.items()}
+    kwargs.update(sweep)
+    return SweepConfig(**kwargs, base=base)
+
+
+def load_config(path: str | Path) -> SweepConfig:
+    """Read a sweep's TOML file; relative paths in it are relative to the file's folder.
+
+    Raises:
+        InvalidArgumentError: For an unreadable or malformed file or a bad field (the message
+            starts with the file's name).
+        InvalidTypeError: For a field of the wrong type (likewise).
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise InvalidArgumentError(f"cannot read {str(p)!r}: {exc.strerror or exc}") from None
+    except UnicodeDecodeError:
+        raise InvalidArgumentError(f"{p}: not a UTF-8 text file") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise InvalidArgumentError(f"{p}: not valid TOML: {exc}") from None
+    try:
+        return parse_config(data, base=p.parent)
+    except CsMisspecError as exc:
+        raise type(exc)(f"{p}: {exc}") from None

@@ -1,0 +1,181 @@
+"""A sweep's report: per-class, per-factor summary tables and box plots from its Parquet dataset.
+
+The tables have the reproduction's shapes (:mod:`csmisspec_theory.reproduction.tables`) and its
+statistics (:func:`~csmisspec_theory.reproduction.statistics.summary_stats`: N, mean, sample
+std, median, quartiles, min, max): ``classes`` is the reproduction's ``classes.csv`` with the
+sweep's factors as scopes (``pooled``, then ``beta=0.5``, ``world=world 0`` …), and
+``table2_entropy``, ``table3_regret``, ``table4_regret`` are the paper's Tables 2–4 over the whole
+sweep (without the paper's columns: a sweep is not the paper's setting).
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from csmisspec_theory.core.choices import PAPER_CLASSES
+from csmisspec_theory.errors import InvalidArgumentError, require
+from csmisspec_theory.reproduction.formats import csv_table, markdown_table
+from csmisspec_theory.reproduction.statistics import summary_stats
+from csmisspec_theory.sweeps.config import FACTORS
+from csmisspec_theory.sweeps.storage import DATA, MANIFEST, read_manifest
+
+__all__ = ["SweepReport", "load_results", "sweep_report"]
+
+CLASS_NAMES = [str(c) for c in PAPER_CLASSES]
+STATS = ["n", "mean", "std", "median", "q1", "q3", "min", "max"]
+MEASURES = ("entropy_change", "regret")
+_MAX_PANELS = 8
+
+
+def load_results(folder: str | Path) -> Any:
+    """A sweep's rows as a pandas DataFrame, in a fixed order (factors, then ``tuple_id``).
+
+    Raises:
+        InvalidArgumentError: When ``folder`` holds no sweep, or no finished task yet.
+        MissingExtraError: When pandas or pyarrow is not installed.
+    """
+    require("pandas", "sweep", "sweep reports")
+    require("pyarrow", "sweep", "sweep reports")
+    ds = importlib.import_module("pyarrow.dataset")
+    root = Path(folder)
+    if read_manifest(root) is None:
+        raise InvalidArgumentError(f"{str(root)!r} holds no sweep ({MANIFEST} is missing)")
+    files = sorted(str(p) for p in (root / DATA).glob("part-*.parquet"))
+    if not files:
+        raise InvalidArgumentError(f"{str(root)!r} holds no finished task yet")
+    frame = ds.dataset(files, format="parquet").to_table().to_pandas()
+    order = [*FACTORS, "tuple_id"]
+    return frame.sort_values(order, kind="stable").reset_index(drop=True)
+
+
+@dataclass(frozen=True, eq=False)
+class SweepReport:
+    """A sweep's summary.
+
+    Attributes:
+        tables: Name → pandas DataFrame (``classes``, ``table2_entropy``, ``table3_regret``,
+            ``table4_regret``).
+        rows: How many rows the dataset holds.
+        complete: Whether every task of the sweep is done.
+        files: The files written (names inside the report folder), empty when none were.
+    """
+
+    tables: dict[str, Any]
+    rows: int
+    complete: bool
+    files: list[str]
+
+
+def _summary(frame: Any) -> Any:
+    pd = importlib.import_module("pandas")
+    records: list[dict[str, Any]] = []
+    scopes: list[tuple[str, str, Any]] = [("all", "pooled", frame)]
+    for name in FACTORS:
+        levels = sorted(frame[name].unique())
+        if len(levels) > 1:
+            scopes += [(name, str(lv), frame[frame[name] == lv]) for lv in levels]
+    for factor, level, part in scopes:
+        for measure in MEASURES:
+            for c in CLASS_NAMES:
+                x = part.loc[part["class"] == c, measure].to_numpy(dtype=np.float64)
+                if x.size == 0 and c not in set(frame["class"]):
+                    continue
+                st = summary_stats(x)
+                records.append(
+                    {"factor": factor, "level": level, "measure": measure, "class": c, **st}
+                )
+    return pd.DataFrame.from_records(records, columns=["factor", "level", "measure", "class",
+                                                       *STATS])  # fmt: skip
+
+
+def _paper_table(frame: Any, measure: str, codes: list[str], stats: list[str]) -> Any:
+    pd = importlib.import_module("pandas")
+    rows = []
+    present = set(frame["class"])
+    for c in [c for c in codes if c in present]:
+        st = summary_stats(frame.loc[frame["class"] == c, measure].to_numpy(dtype=np.float64))
+        rows.append({"class": c, **{s: st[s] for s in stats}})
+    return pd.DataFrame.from_records(rows, columns=["class", *stats])
+
+
+def _figures(frame: Any, out: Path) -> list[str]:
+    from csmisspec_theory.plotting import plot_boxes
+
+    plt = importlib.import_module("matplotlib.pyplot")
+
+    written = []
+    varying = [n for n in FACTORS if n != "class" and frame[n].nunique() > 1]
+    for measure, whiskers, label in (
+        ("entropy_change", "range", "entropy change ΔH (nats)"),
+        ("regret", "iqr", "regret"),
+    ):
+        panels: list[tuple[str, Any]] = [("pooled", frame)]
+        for name in varying:
+            panels += [(f"{name} = {lv}", frame[frame[name] == lv])
+                       for lv in sorted(frame[name].unique())]  # fmt: skip
+        panels = panels[:_MAX_PANELS]
+        fig, axes = plt.subplots(1, len(panels), figsize=(4.2 * len(panels), 3.6), squeeze=False)
+        for ax, (title, part) in zip(axes[0], panels, strict=True):
+            data = {
+                c: part.loc[part["class"] == c, measure].to_numpy(dtype=np.float64)
+                for c in CLASS_NAMES
+            }
+            plot_boxes(ax, data, whiskers=whiskers, ylabel=label)
+            ax.set_title(f"{title} (N = {len(part)})", fontsize=9)
+        fig.tight_layout()
+        name = f"fig_{'entropy' if measure == 'entropy_change' else 'regret'}_box.png"
+        fig.savefig(out / name, dpi=120, metadata={"Software": None})
+        plt.close(fig)
+        written.append(name)
+    return written
+
+
+def sweep_report(
+    folder: str | Path, *, out: str | Path | None = None, write: bool = True, figures: bool = True
+) -> SweepReport:
+    """Summarise a sweep: per-class, per-factor tables (CSV and Markdown) and box plots.
+
+    Args:
+        folder: The sweep's results folder.
+        out: Where to write the report (``FOLDER/report`` by default).
+        write: Whether to write files at all (``False``: only return the tables).
+        figures: Whether to draw the box plots (needs the ``figures`` extra).
+
+    Returns:
+        The tables, the row count, whether the sweep is complete, the files written.
+
+    Raises:
+        InvalidArgumentError: When ``folder`` holds no sweep or no finished task.
+        MissingExtraError: When pandas/pyarrow (or matplotlib, for figures) is missing.
+    """
+    root = Path(folder)
+    frame = load_results(root)
+    manifest = read_manifest(root)
+    assert manifest is not None  # load_results checked it
+    tables = {
+        "classes": _summary(frame),
+        "table2_entropy": _paper_table(frame, "entropy_change", ["A1", "A2"],
+                                       ["mean", "std", "q1", "q3"]),
+        "table3_regret": _paper_table(frame, "regret", ["A1", "A2"], ["mean", "std", "q1", "q3"]),
+        "table4_regret": _paper_table(frame, "regret", ["A3", "B2", "B3"],
+                                      ["mean", "std", "max", "min"]),
+    }  # fmt: skip
+    files: list[str] = []
+    if write:
+        dest = Path(out) if out is not None else root / "report"
+        dest.mkdir(parents=True, exist_ok=True)
+        for name, table in tables.items():
+            headers = [str(c) for c in table.columns]
+            rows = table.to_numpy().tolist()
+            (dest / f"{name}.csv").write_text(csv_table(headers, rows), encoding="utf-8")
+            (dest / f"{name}.md").write_text(markdown_table(headers, rows), encoding="utf-8")
+            files += [f"{name}.csv", f"{name}.md"]
+        if figures:
+            files += _figures(frame, dest)
+    complete = len(frame) == int(manifest.get("rows", -1))
+    return SweepReport(tables, len(frame), complete, files)

@@ -1,0 +1,305 @@
+"""Run a sweep: tasks over the grid, on dask.distributed, into a resumable Parquet dataset.
+
+A *task* is one chunk of one cell: ``count`` tuples of the cell's class, drawn and evaluated in
+one batched call (:func:`compute_task`: one :func:`~csmisspec_theory.core.sampling.sample_tuples`
+and one :func:`~csmisspec_theory.reproduction.setup.evaluate_setup`, so every tuple goes
+through :func:`~csmisspec_theory.core.pipeline.evaluate`).
+
+**Determinism.** A task's generator is ``numpy.random.SeedSequence`` keyed by the factors that
+decide its draw (world, class, K, seed) and its chunk index; nothing else (not the worker, not
+the order, not the rest of the grid) enters, so the rows do not depend on the worker count, the
+order tasks finish or which other cells the grid holds. β does not enter the key: cells that
+differ only in β evaluate the *same* tuples (common random numbers across β). Tuples are
+distinct within a task; two tasks of a cell are independent draws and may share a tuple.
+
+**Storage.** ``FOLDER/sweep.json`` holds the config's identity and hash; ``FOLDER/data/`` holds
+one Parquet file per task, ``part-<task key>.parquet``, written by the client to a temporary file
+and moved into place with ``os.replace`` (atomic), so a file that exists is complete. A rerun
+lists the files and submits only the missing tasks, and as each task has one file a row is never
+duplicated. The workers only compute and return arrays: they need no access to the folder.
+
+**Failures.** A worker that dies mid-task loses the task; the scheduler reruns it on another
+worker (dask's ``distributed.scheduler.allowed-failures``), so it costs a retry, not data. A
+client that dies loses at most the tasks in flight; rerunning finishes the sweep.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import logging
+import os
+import sys
+import time
+from collections.abc import Generator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal, TextIO
+
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.errors import InvalidArgumentError, require
+from csmisspec_theory.sweeps.config import SweepConfig
+from csmisspec_theory.sweeps.storage import (
+    done_tasks,
+    prepare_folder,
+    write_task,
+)
+from csmisspec_theory.sweeps.tasks import TaskSpec, compute_task, plan_tasks
+
+__all__ = ["SweepRun", "run_sweep"]
+
+FloatArray = npt.NDArray[np.float64]
+Columns = dict[str, npt.NDArray[Any]]
+Progress = Literal["auto", "bar", "lines", "none"]
+
+_PREFIX = "csmisspec-sweep-"
+
+
+class _Reporter:
+    """A rich progress bar on a terminal, else one line every ``every`` seconds."""
+
+    def __init__(self, total: int, done: int, mode: Progress, stream: TextIO, every: float):
+        self.total, self.done, self.stream, self.every = total, done, stream, every
+        self.t0 = self.last = time.monotonic()
+        self.first = done
+        if mode == "auto":
+            mode = "bar" if stream.isatty() else "lines"
+        self.mode = mode
+        self._bar: Any = None
+        if mode == "bar":
+            from rich.console import Console
+            from rich.progress import Progress as RichProgress
+
+            self._bar = RichProgress(console=Console(file=stream), transient=False)
+            self._bar.start()
+            self._task = self._bar.add_task("sweep", total=total, completed=done)
+
+    def line(self) -> str:
+        elapsed = time.monotonic() - self.t0
+        rate = (self.done - self.first) / elapsed if elapsed > 0 else 0.0
+        pct = 100.0 * self.done / self.total if self.total else 100.0
+        left = f", ~{(self.total - self.done) / rate:.0f} s left" if rate > 0 else ""
+        return f"sweep: {self.done}/{self.total} tasks ({pct:.0f}%), {elapsed:.1f} s elapsed{left}"
+
+    def advance(self) -> None:
+        self.done += 1
+        if self._bar is not None:
+            self._bar.update(self._task, completed=self.done)
+        elif self.mode == "lines" and time.monotonic() - self.last >= self.every:
+            self.last = time.monotonic()
+            print(self.line(), file=self.stream, flush=True)
+
+    def close(self) -> None:
+        if self._bar is not None:
+            self._bar.stop()
+        elif self.mode == "lines":
+            print(self.line(), file=self.stream, flush=True)
+
+
+# --------------------------------------------------------------------------------------------
+# the run
+
+
+@dataclass(frozen=True)
+class SweepRun:
+    """What one call of :func:`run_sweep` did.
+
+    Attributes:
+        folder: The results folder.
+        total: Tasks in the sweep.
+        skipped: Tasks already done before this call (their files existed).
+        computed: Tasks computed and written by this call.
+        remaining: Tasks still missing after this call (non-zero after a ``max_tasks`` stop).
+        rows: Rows written by this call.
+        seconds: Wall time of the computation (after the folder is checked and a local
+            cluster, if one is started, is up).
+    """
+
+    folder: Path
+    total: int
+    skipped: int
+    computed: int
+    remaining: int
+    rows: int
+    seconds: float
+
+    @property
+    def complete(self) -> bool:
+        """Whether every task of the sweep has its file."""
+        return self.remaining == 0
+
+
+def _in_process(todo: list[TaskSpec]) -> Generator[tuple[TaskSpec, Columns], None, None]:
+    for spec in todo:
+        yield spec, compute_task(spec)
+
+
+def _on_client(
+    client: Any, todo: list[TaskSpec]
+) -> Generator[tuple[TaskSpec, Columns], None, None]:
+    """Submit through a bounded window (a few tasks per thread in flight) and yield results."""
+    as_completed = importlib.import_module("distributed").as_completed
+    nthreads = max(1, sum(client.nthreads().values()))
+    window = max(4, 3 * nthreads)
+    queue = iter(todo)
+    by_key: dict[str, TaskSpec] = {}
+    futures: dict[str, Any] = {}
+
+    def submit() -> Any | None:
+        spec = next(queue, None)
+        if spec is None:
+            return None
+        by_key[spec.key] = spec
+        fut = client.submit(compute_task, spec, key=f"{_PREFIX}{spec.key}", pure=False)
+        futures[spec.key] = fut
+        return fut
+
+    first = [f for f in (submit() for _ in range(window)) if f is not None]
+    pending = as_completed(first)
+    try:
+        for fut in pending:
+            cols = fut.result()  # a task's own error is raised here, as itself
+            key = str(fut.key).removeprefix(_PREFIX)
+            spec = by_key.pop(key)
+            futures.pop(key)
+            nxt = submit()
+            if nxt is not None:
+                pending.add(nxt)
+            fut.release()
+            yield spec, cols
+    finally:  # stopped early (an error, or the caller stopped iterating): drop the rest
+        if futures:
+            client.cancel(list(futures.values()))
+
+
+def run_sweep(
+    config: SweepConfig,
+    *,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    client: Any = None,
+    max_tasks: int | None = None,
+    progress: Progress = "auto",
+    stream: TextIO | None = None,
+    report_every: float = 10.0,
+) -> SweepRun:
+    """Run (or resume) a sweep, writing one Parquet file per task into ``config.folder``.
+
+    Args:
+        config: The sweep.
+        scheduler: A dask scheduler's address (``tcp://host:8786``): run on that cluster.
+        workers: With no scheduler: ``0`` runs every task in this process, one after another
+            (no dask); ``n ≥ 1`` starts a local cluster of ``n`` single-threaded worker
+            processes; ``None`` sizes the local cluster to the machine (one worker a core).
+        client: An existing ``distributed.Client`` to run on (overrides the two above).
+        max_tasks: Compute at most this many of the missing tasks, then stop (the rest is done
+            by a later call).
+        progress: ``"auto"`` (a bar on a terminal, else lines), ``"bar"``, ``"lines"``,
+            ``"none"``.
+        stream: Where progress goes (standard error by default).
+        report_every: Seconds between progress lines.
+
+    Returns:
+        What was skipped, computed and is left.
+
+    Raises:
+        InvalidArgumentError: For a folder holding another sweep, bad options, or a lava file
+            that cannot be read (nothing is written).
+        MissingExtraError: When pyarrow, or distributed for a cluster run, is not installed.
+
+    Examples:
+        >>> import tempfile
+        >>> from csmisspec_theory.sweeps import SweepConfig, run_sweep
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     c = SweepConfig(worlds=(0,), classes=("A1", "B3"), ks=(8,), tuples=5,
+        ...                     output=d + "/out")
+        ...     first = run_sweep(c, workers=0, progress="none")
+        ...     again = run_sweep(c, workers=0, progress="none")
+        >>> (first.computed, first.rows), (again.skipped, again.computed)
+        ((2, 10), (2, 0))
+    """
+    require("pyarrow", "sweep", "sweeps")
+    if progress not in ("auto", "bar", "lines", "none"):
+        raise InvalidArgumentError(
+            f"progress must be 'auto', 'bar', 'lines' or 'none', got {progress!r}"
+        )
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 0):  # fmt: skip
+        raise InvalidArgumentError(f"workers must be an integer ≥ 0, got {workers!r}")
+    if max_tasks is not None and (isinstance(max_tasks, bool) or not isinstance(max_tasks, int)
+                                  or max_tasks < 0):  # fmt: skip
+        raise InvalidArgumentError(f"max_tasks must be an integer ≥ 0, got {max_tasks!r}")
+    if scheduler is not None and workers is not None:
+        raise InvalidArgumentError("give a scheduler address or a worker count, not both")
+    distributed_run = client is not None or scheduler is not None or workers != 0
+    if distributed_run:
+        require("distributed", "sweep", "sweeps")
+    tasks = plan_tasks(config)
+    folder = prepare_folder(config, tasks)
+    done = done_tasks(folder)
+    known = {t.key for t in tasks}
+    skipped = len(done & known)
+    todo = [t for t in tasks if t.key not in done]
+    if max_tasks is not None:
+        todo = todo[:max_tasks]
+    out = stream if stream is not None else sys.stderr
+    computed = rows = 0
+    with contextlib.ExitStack() as stack:
+        if distributed_run and todo:
+            results = _on_client(stack.enter_context(_client(client, scheduler, workers)), todo)
+        else:
+            results = _in_process(todo)
+        stack.enter_context(contextlib.closing(results))  # cancels what is in flight on exit
+        reporter = _Reporter(len(tasks), skipped, progress, out, report_every)
+        t0 = time.perf_counter()  # after a local cluster has started
+        try:
+            for spec, cols in results:
+                rows += write_task(folder, spec, cols)
+                computed += 1
+                reporter.advance()
+        finally:
+            reporter.close()
+        seconds = time.perf_counter() - t0
+    remaining = len(known - done_tasks(folder))
+    return SweepRun(folder, len(tasks), skipped, computed, remaining, rows, seconds)
+
+
+class _client:  # noqa: N801 - a context manager used like a function
+    """The distributed client to run on: the given one, a scheduler's, or a local cluster's."""
+
+    def __init__(self, client: Any, scheduler: str | None, workers: int | None) -> None:
+        self.given, self.scheduler, self.workers = client, scheduler, workers
+        self.owned: list[Any] = []
+
+    def __enter__(self) -> Any:
+        if self.given is not None:
+            return self.given
+        distributed = importlib.import_module("distributed")
+        Client, LocalCluster = distributed.Client, distributed.LocalCluster
+        if self.scheduler is not None:
+            try:
+                c = Client(self.scheduler, timeout="10s")
+            except OSError as exc:
+                raise InvalidArgumentError(
+                    f"cannot reach the dask scheduler at {self.scheduler!r}: {exc}"
+                ) from None
+            self.owned.append(c)
+            return c
+        n = self.workers if self.workers is not None else (os.cpu_count() or 1)
+        cluster = LocalCluster(
+            n_workers=n,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.CRITICAL,  # a task's error is reported once, by the client
+        )
+        self.owned.append(cluster)
+        c = Client(cluster)
+        self.owned.append(c)
+        return c
+
+    def __exit__(self, *exc: object) -> None:
+        for obj in reversed(self.owned):
+            obj.close()

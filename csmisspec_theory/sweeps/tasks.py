@@ -1,0 +1,210 @@
+"""A sweep's tasks: the grid planned into chunks, each a seeded, batched evaluation.
+
+A *task* is one chunk of one cell: ``count`` tuples of the cell's class, drawn and evaluated in
+one batched call (:func:`compute_task`: one :func:`~csmisspec_theory.core.sampling.sample_tuples`
+and one :func:`~csmisspec_theory.reproduction.setup.evaluate_setup`, so every tuple goes
+through :func:`~csmisspec_theory.core.pipeline.evaluate`). A task's generator is a
+``numpy.random.SeedSequence`` keyed by the factors that decide its draw (see
+:mod:`~csmisspec_theory.sweeps.run`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from csmisspec_theory.core.sampling import sample_tuples
+from csmisspec_theory.errors import InvalidArgumentError
+from csmisspec_theory.sweeps.config import SweepConfig, World
+from csmisspec_theory.validation import TIE_TOL
+
+__all__ = ["Columns", "TaskSpec", "compute_task", "plan_tasks"]
+
+FloatArray = npt.NDArray[np.float64]
+Columns = dict[str, npt.NDArray[Any]]
+
+
+@dataclass(frozen=True)
+class TaskSpec:
+    """One task: a chunk of one cell, self-contained (a worker needs nothing else).
+
+    Attributes:
+        key: The task's identity, 16 hex digits (its file is ``part-<key>.parquet``).
+        world: The world's label in the results (``"world 0"`` or the lava file as configured).
+        paper_world: The paper world's index, or ``None`` for a lava world.
+        lava: A lava world's grid ``(H, W)`` as nested tuples, or ``None``.
+        cls: The class code.
+        beta: The rationality ``β``.
+        k: The circle prior's size.
+        seed: The replicate seed.
+        chunk: The chunk's index within its cell.
+        start: The cell-wide index of the chunk's first tuple.
+        count: How many tuples the task draws and evaluates.
+    """
+
+    key: str
+    world: str
+    paper_world: int | None
+    lava: tuple[tuple[float, ...], ...] | None
+    cls: str
+    beta: float
+    k: int
+    seed: int
+    chunk: int
+    start: int
+    count: int
+
+    def entropy(self) -> list[int]:
+        """The task's ``SeedSequence`` entropy: a digest of its draw's factors and chunk."""
+        world = (
+            f"paper:{self.paper_world}"
+            if self.paper_world is not None
+            else "lava:" + hashlib.sha256(repr(self.lava).encode()).hexdigest()
+        )
+        text = f"world={world}|class={self.cls}|k={self.k}|seed={self.seed}|chunk={self.chunk}"
+        digest = hashlib.sha256(text.encode()).digest()
+        return [int.from_bytes(digest[i : i + 4], "little") for i in range(0, 32, 4)]
+
+
+def _world_label(world: World) -> str:
+    return f"world {world}" if isinstance(world, int) else str(world)
+
+
+def plan_tasks(config: SweepConfig) -> list[TaskSpec]:
+    """Every task of a sweep, in a fixed order (factors in :data:`FACTORS` order, then chunks).
+
+    Raises:
+        InvalidArgumentError: When a lava file cannot be read or is not a lava grid.
+    """
+    from csmisspec_theory.worlds.gridworld import load_lava
+
+    lava: dict[str, tuple[tuple[float, ...], ...]] = {}
+    for w in config.worlds:
+        if isinstance(w, str):
+            try:
+                grid = load_lava(config.world_path(w))
+            except OSError as exc:
+                raise InvalidArgumentError(
+                    f"grid.world: cannot read lava file {str(config.world_path(w))!r}: "
+                    f"{exc.strerror or exc}"
+                ) from None
+            lava[w] = tuple(tuple(float(x) for x in row) for row in grid)
+    tasks = []
+    for w in config.worlds:
+        for cls in config.classes:
+            for beta in config.betas:
+                for k in config.ks:
+                    for seed in config.seeds:
+                        for chunk in range(config.tasks_per_cell):
+                            start = chunk * config.tuples_per_task
+                            count = min(config.tuples_per_task, config.tuples - start)
+                            ident = json.dumps(
+                                [_world_label(w), cls, beta.hex(), k, seed, chunk, count]
+                            )
+                            key = hashlib.sha256(ident.encode()).hexdigest()[:16]
+                            tasks.append(
+                                TaskSpec(
+                                    key=key,
+                                    world=_world_label(w),
+                                    paper_world=w if isinstance(w, int) else None,
+                                    lava=lava.get(w) if isinstance(w, str) else None,
+                                    cls=cls,
+                                    beta=beta,
+                                    k=k,
+                                    seed=seed,
+                                    chunk=chunk,
+                                    start=start,
+                                    count=count,
+                                )
+                            )
+    return tasks
+
+
+_SETUPS: dict[tuple[Any, ...], Any] = {}
+
+
+def _setup(spec: TaskSpec) -> Any:
+    """The task's world setup (master set and problem), cached per process."""
+    from csmisspec_theory.reproduction.setup import setup_world
+    from csmisspec_theory.worlds.gridworld import (
+        Gridworld,
+        circle_prior,
+        paper_gridworlds,
+        theta_star_at,
+    )
+
+    key = (spec.paper_world, spec.lava, spec.k)
+    if key not in _SETUPS:
+        if spec.paper_world is not None:
+            world = paper_gridworlds()[spec.paper_world]
+        else:
+            world = Gridworld(np.array(spec.lava, dtype=np.float64), horizon=35)
+        prior = circle_prior(spec.k)
+        _SETUPS[key] = setup_world(spec.world, world, prior, theta_star_at(prior))
+    return _SETUPS[key]
+
+
+def compute_task(spec: TaskSpec) -> Columns:
+    """Draw and evaluate one task's tuples: the task's rows as named columns.
+
+    One batched call of each kernel: the sampler draws ``spec.count`` distinct tuples of class
+    ``spec.cls`` from the task's own generator, and the pipeline
+    (:func:`~csmisspec_theory.reproduction.setup.evaluate_setup`: optimal human, Boltzmann robot
+    with ``β``) evaluates them all at once.
+
+    Returns:
+        Columns of equal length ``spec.count``: the factors, ``tuple_id`` (cell-wide), the sizes,
+        the human's choice, ``robot``/``human`` (master indices, space-separated), the
+        entropies, ``entropy_change``, the returns, ``regret`` and the mean parameters.
+
+    Raises:
+        ImpossibleRequestError: When the world's master set cannot supply the tuples.
+    """
+    from csmisspec_theory.reproduction.setup import evaluate_setup, pair_masks
+
+    setup = _setup(spec)
+    rng = np.random.default_rng(np.random.SeedSequence(spec.entropy()))
+    pairs = sample_tuples(setup.values, spec.cls, spec.count, rng, tol=TIE_TOL)
+    robot, human = pair_masks(pairs, len(setup.master))
+    res = evaluate_setup(setup, robot, human, spec.beta, keep_probs=False)
+    got = [str(c) for c in res.classification.classes()]
+    if got != [spec.cls] * spec.count:
+        raise AssertionError("a sampled tuple does not have its class")  # internal invariant
+    n = spec.count
+
+    def members(masks: npt.NDArray[np.bool_]) -> npt.NDArray[np.object_]:
+        return np.array([" ".join(map(str, np.flatnonzero(m))) for m in masks], dtype=object)
+
+    cols: Columns = {
+        "task": np.full(n, spec.key, dtype=object),
+        "world": np.full(n, spec.world, dtype=object),
+        "class": np.full(n, spec.cls, dtype=object),
+        "beta": np.full(n, spec.beta, dtype=np.float64),
+        "k": np.full(n, spec.k, dtype=np.int64),
+        "seed": np.full(n, spec.seed, dtype=np.int64),
+        "tuple_id": np.arange(spec.start, spec.start + n, dtype=np.int64),
+        "size_r": robot.sum(axis=1).astype(np.int64),
+        "size_h": human.sum(axis=1).astype(np.int64),
+        "human_choice": np.asarray(res.human_choice, dtype=np.int64),
+        "robot": members(robot),
+        "human": members(human),
+        "entropy_h": np.asarray(res.entropy_h, dtype=np.float64),
+        "entropy_r": np.asarray(res.entropy_r, dtype=np.float64),
+        "entropy_change": np.asarray(res.entropy_change, dtype=np.float64),
+        "return_h": np.asarray(res.return_h, dtype=np.float64),
+        "return_r": np.asarray(res.return_r, dtype=np.float64),
+        "regret": np.asarray(res.regret, dtype=np.float64),
+    }
+    for side, mean in (("h", res.mean_h), ("r", res.mean_r)):
+        for j, feat in enumerate(("lava", "goal", "alive")):
+            cols[f"mean_{side}_{feat}"] = np.asarray(mean[:, j], dtype=np.float64)
+    return cols
+
+
+# --------------------------------------------------------------------------------------------
+# the folder
