@@ -115,6 +115,7 @@ nav:
       - tutorial/index.md
       - Classify and infer: tutorial/classify.md
       - The gridworld: tutorial/gridworld.md
+      - Classify and evaluate a comparison: tutorial/comparison.md
   - How-to guides:
       - how-to/index.md
       - Reproduce the paper: how-to/reproduce.md
@@ -123,6 +124,7 @@ nav:
       - Run a large experiment: how-to/large-experiment.md
       - Model a noisy or biased human: how-to/noisy-humans.md
       - Make my learner robust: how-to/robust-learner.md
+      - Run a sweep on a cluster: how-to/sweeps.md
   - Explanation:
       - explanation/index.md
       - RRiC inference: explanation/rric.md
@@ -130,6 +132,7 @@ nav:
       - The symmetry theorem: explanation/symmetry.md
       - The worst case (B3): explanation/worst-case.md
       - Conventions: explanation/conventions.md
+      - Feedback types: explanation/feedback-types.md
       - Noisy and biased humans: explanation/humans.md
       - Choice-set-robust inference: explanation/robust-inference.md
       - Architecture: explanation/architecture.md
@@ -148,5 +151,6 @@ nav:
       - Sampling tuples: reference/sampling.md
       - Experiments and figures: reference/experiment.md
       - Reproduction: reference/reproduce.md
+      - Sweeps: reference/sweeps.md
       - Hypothesis strategies: reference/strategies.md
   - Reproduction: reproduction/index.md
