@@ -27,9 +27,9 @@ from pathlib import Path
 import numpy as np
 
 import csmisspec_theory as cs
-from csmisspec_theory.models.expectation import expected_evaluation
 from csmisspec_theory.core.sampling import sample_class_tuples
 from csmisspec_theory.models import BoltzmannHuman, BoltzmannRobot
+from csmisspec_theory.models.expectation import expected_evaluation
 from csmisspec_theory.reproduction import (
     WorldSetup,
     nonnegative_int,

@@ -10,11 +10,6 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import csmisspec_theory as cs
-from csmisspec_theory.models.expectation import (
-    detection_probability,
-    expected_evaluation,
-    monte_carlo_evaluation,
-)
 from csmisspec_theory.core.measures import ChoicePlanner
 from csmisspec_theory.core.pipeline import ChoiceProblem, evaluate
 from csmisspec_theory.models import (
@@ -23,6 +18,11 @@ from csmisspec_theory.models import (
     GivenChoices,
     OptimalHuman,
     optimal_human_choices,
+)
+from csmisspec_theory.models.expectation import (
+    detection_probability,
+    expected_evaluation,
+    monte_carlo_evaluation,
 )
 from csmisspec_theory.reproduction import WorldSetup, setup_world
 

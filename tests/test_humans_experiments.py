@@ -14,8 +14,8 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 import csmisspec_theory as cs
-from csmisspec_theory.models.expectation import expected_evaluation
 from csmisspec_theory.models import BoltzmannHuman, BoltzmannRobot
+from csmisspec_theory.models.expectation import expected_evaluation
 from csmisspec_theory.reproduction import WorldSetup, setup_world
 
 EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"

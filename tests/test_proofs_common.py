@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import sympy as sp
-
 from csmisspec_theory.proofs._common import (
     check_equal,
     check_nonnegative,
