@@ -132,7 +132,13 @@ nav:
       - The symmetry theorem: explanation/symmetry.md
       - The worst case (B3): explanation/worst-case.md
       - Conventions: explanation/conventions.md
-      - Feedback types: explanation/feedback-types.md
+      - Feedback types:
+          - explanation/feedback-types.md
+          - Comparisons: explanation/feedback-comparison.md
+          - Rankings: explanation/feedback-ranking.md
+          - E-stops: explanation/feedback-estop.md
+          - Corrections: explanation/feedback-correction.md
+          - World state: explanation/feedback-world-state.md
       - Noisy and biased humans: explanation/humans.md
       - Choice-set-robust inference: explanation/robust-inference.md
       - Architecture: explanation/architecture.md
