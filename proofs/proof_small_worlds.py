@@ -26,13 +26,16 @@ import numpy as np
 import sympy as sp
 
 from csmisspec_theory.core.beliefs import Prior
+from csmisspec_theory.core.masks import classify_masks
 from csmisspec_theory.core.sampling import sample_tuples, swap
 from csmisspec_theory.feedback import evaluate_pairs
+from csmisspec_theory.models import OptimalHuman
 from csmisspec_theory.worlds.gridworld import Gridworld, master_choice_set
 
 try:
     from ._common import (
         Check,
+        all_tuples,
         check_true,
         classify,
         labelled,
@@ -43,6 +46,7 @@ try:
 except ImportError:  # run as a script: python proofs/proof_small_worlds.py
     from _common import (  # type: ignore[no-redef]
         Check,
+        all_tuples,
         check_true,
         classify,
         labelled,
@@ -606,6 +610,108 @@ def check_posterior_forms() -> Check:
     )
 
 
+Laurent = dict[int, int]
+"""An integer Laurent polynomial in ``E``: exponent ↦ coefficient (no zero coefficients)."""
+
+
+def _laurent_mul(a: Laurent, b: Laurent) -> Laurent:
+    out: dict[int, int] = {}
+    for ea, ca in a.items():
+        for eb, cb in b.items():
+            out[ea + eb] = out.get(ea + eb, 0) + ca * cb
+    return {e: c for e, c in out.items() if c}
+
+
+def _laurent_add(a: Laurent, b: Laurent) -> Laurent:
+    out = dict(a)
+    for e, c in b.items():
+        out[e] = out.get(e, 0) + c
+    return {e: c for e, c in out.items() if c}
+
+
+def _laurent_of(poly: sp.Poly) -> Laurent:
+    return {int(e): int(c) for (e,), c in poly.terms() if c}
+
+
+def eq12_cross_multiplied(w: int, choice_set: IndexSet, choice: int) -> list[bool]:
+    """Whether ``N_k / den`` equals Eq. 1-2 for each ``k``, by exact cross-multiplication.
+
+    Eq. 1-2 with ``e^{β θ_k·φ(x)} = E^{n_k(x)}`` (``n_k`` integers, ``E = e^{1/q}``) read
+    ``B_k = (p_k E^{a_k} / Z_k) / Σ_j (p_j E^{a_j} / Z_j)``, ``Z_k = Σ_{x ∈ C} E^{n_k(x)}``,
+    ``a_k = n_k(c)``, with no shift and no common factor taken out. Multiplying ``B_k =
+    N_k / den`` through by the non-zero ``den · Π_j Z_j · Σ_j (p_j E^{a_j} / Z_j)`` gives
+    ``p_k E^{a_k} Π_{j ≠ k} Z_j · den = N_k · Σ_j p_j E^{a_j} Π_{i ≠ j} Z_i``, an identity of
+    integer Laurent polynomials, compared coefficient by coefficient; two rational functions
+    are equal exactly when it holds.
+    """
+    tw = tiny_worlds()[w]
+    n_theta = len(THETAS)
+    zs: list[Laurent] = []
+    for k in range(n_theta):
+        z: Laurent = {}
+        for x in choice_set:
+            z = _laurent_add(z, {_exponent(tw, k, x): 1})
+        zs.append(z)
+    others: list[Laurent] = []  # Π_{j ≠ k} Z_j
+    for k in range(n_theta):
+        prod: Laurent = {0: 1}
+        for j in range(n_theta):
+            if j != k:
+                prod = _laurent_mul(prod, zs[j])
+        others.append(prod)
+    scaled = [
+        _laurent_mul({_exponent(tw, k, choice): WEIGHTS[k]}, others[k]) for k in range(n_theta)
+    ]
+    total: Laurent = {}
+    for term in scaled:
+        total = _laurent_add(total, term)
+    belief = exact_belief(w, choice_set, choice)
+    den = _laurent_of(belief.den)
+    return [
+        _laurent_mul(scaled[k], den) == _laurent_mul(_laurent_of(belief.numerators[k]), total)
+        for k in range(n_theta)
+    ]
+
+
+def used_beliefs(w: int) -> set[tuple[IndexSet, int]]:
+    """Every ``(C, c)`` whose exact posterior a certificate of this module uses in world ``w``.
+
+    The exact regrets, plans and the package comparison use the posteriors of both sets of
+    every A1, A2 and A3 pair with its ``c_H`` (the sampled tuples are among these pairs).
+    """
+    out: set[tuple[IndexSet, int]] = set()
+    for pair in support(w, ("A1", "A2", "A3")):
+        choice = classified_pairs(w)[pair][1]
+        out.update((choice_set, choice) for choice_set in pair)
+    return out
+
+
+def check_posterior_all_sizes() -> Check:
+    """The exact posterior formula equals Eq. 1-2 on every (C, c) used, every set size."""
+    failures, compared, sizes_used, sizes_checked = [], 0, set(), set()
+    for w, tw in enumerate(tiny_worlds()):
+        cases = used_beliefs(w)
+        sizes_used |= {len(c) for c, _ in cases}
+        # every (C, c) a certificate uses, and one (C, c) of every size up to |master|
+        for size in range(1, len(tw.master) + 1):
+            choice_set = tuple(range(size))
+            cases.add((choice_set, choice_set[-1]))
+        for choice_set, choice in sorted(cases):
+            oks = eq12_cross_multiplied(w, choice_set, choice)
+            compared += len(oks)
+            sizes_checked.add(len(choice_set))
+            if not all(oks):
+                failures.append(f"{tw.name} C={choice_set} c={choice}")
+    return check_true(
+        "the exact posteriors equal Eq. 1-2 on every (C, c) the certificates use, every set "
+        "size (exact cross-multiplication)",
+        "integer Laurent polynomials in E = e^{1/q}, coefficient by coefficient",
+        not failures and sizes_used <= sizes_checked,
+        f"{compared} posterior entries compared; set sizes used {sorted(sizes_used)}, checked "
+        f"{sorted(sizes_checked)}; mismatches: {failures[:5] or 'none'}",
+    )
+
+
 def check_swap_closed() -> Check:
     """The A1 ∪ A2 support is swap-closed (A1 ↔ A2) and c_H is the same in both orientations."""
     bad, sizes = [], []
@@ -782,17 +888,58 @@ def check_package_agreement() -> Check:
     )
 
 
+CLASSIFIER_UNIVERSE = 4
+
+
+def check_package_classifier() -> Check:
+    """The package's optimal human and classifier agree with SPEC §2.2 on every tie pattern."""
+    mismatches, count = [], 0
+    for n in range(1, CLASSIFIER_UNIVERSE + 1):
+        tuples = list(all_tuples(n))
+        by_v: dict[tuple[int, ...], list[tuple[tuple[int, ...], tuple[int, ...]]]] = {}
+        for v, robot, human in tuples:
+            by_v.setdefault(v, []).append((robot, human))
+        for v, pairs in by_v.items():
+            robot_masks = np.zeros((len(pairs), n), dtype=bool)
+            human_masks = np.zeros((len(pairs), n), dtype=bool)
+            for p, (robot, human) in enumerate(pairs):
+                robot_masks[p, list(robot)] = True
+                human_masks[p, list(human)] = True
+            values = np.array(v, dtype=np.float64)
+            chosen = OptimalHuman().choose(values, robot_masks, human_masks)
+            classes = classify_masks(values, robot_masks, human_masks).classes()
+            for p, (robot, human) in enumerate(pairs):
+                count += 1
+                choice = optimal_human_choice(robot, human, v)
+                code = classify(robot, human, v, choice)
+                if int(chosen[p]) != choice or str(classes[p]) != code:
+                    mismatches.append(f"v={v} C_R={robot} C_H={human}")
+    return check_true(
+        "the package's OptimalHuman and classify_masks give the SPEC §2.2 choice (tie rule: "
+        "prefer C_R, then master order) and code on every weak ordering × set pair",
+        f"package vs the naive transcription of _common, universes 1..{CLASSIFIER_UNIVERSE}",
+        not mismatches and count > 0,
+        f"{count} tuples; mismatches: {mismatches[:3] or 'none'}",
+    )
+
+
 EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
     (check_exact_inputs, "instance certificate (three tiny worlds)"),
     (check_sign_procedure, "instance certificate (three tiny worlds)"),
     (check_master_set, "instance certificate (three tiny worlds)"),
     (check_posterior_forms, "instance certificate (three tiny worlds)"),
+    (check_posterior_all_sizes, "instance certificate (three tiny worlds)"),
     (check_swap_closed, "instance certificate (three tiny worlds)"),
     (check_identity_any_planner, "instance certificate (three tiny worlds)"),
     (check_zero_expected_regret, "instance certificate (three tiny worlds)"),
     (check_zero_expected_regret_a3, "instance certificate (three tiny worlds)"),
     (check_sampled_support, "instance certificate (three tiny worlds)"),
     (check_package_agreement, "instance certificate (three tiny worlds)"),
+    (
+        check_package_classifier,
+        "checked exhaustively within universes of n ≤ 4 elements "
+        "(all weak orderings × set pairs, the package's classifier)",
+    ),
 )
 """Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
 
@@ -819,6 +966,11 @@ def test_master_set() -> None:
 
 def test_posterior_forms() -> None:
     check = check_posterior_forms()
+    assert check.passed, check.detail
+
+
+def test_posterior_all_sizes() -> None:
+    check = check_posterior_all_sizes()
     assert check.passed, check.detail
 
 
@@ -849,6 +1001,11 @@ def test_sampled_support() -> None:
 
 def test_package_agreement() -> None:
     check = check_package_agreement()
+    assert check.passed, check.detail
+
+
+def test_package_classifier() -> None:
+    check = check_package_classifier()
     assert check.passed, check.detail
 
 

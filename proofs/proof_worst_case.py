@@ -65,6 +65,7 @@ def _worst_case_codes() -> dict[str, Counter[str]]:
         "strict, |C_H| = 1": Counter(),
         "weak, not best": Counter(),
         "maximiser of C_R": Counter(),
+        "weak B2, by route": Counter(),
     }
     for n in range(1, ENUM_UNIVERSE + 1):
         for v, robot, human in all_tuples(n):
@@ -80,6 +81,10 @@ def _worst_case_codes() -> dict[str, Counter[str]]:
                 out["strict, |C_H| ≥ 2" if len(human) >= 2 else "strict, |C_H| = 1"][code] += 1
             if others and all(v[c] <= x for x in others) and any(v[c] < x for x in others):
                 out["weak, not best"][code] += 1
+                if code == "B2":
+                    tie = any(v[e] == v[c] for e in human if e != c)
+                    route = "|C_H| = 1" if len(human) == 1 else "tie in C_H" if tie else "neither"
+                    out["weak B2, by route"][route] += 1
     return out
 
 
@@ -92,6 +97,31 @@ def check_c7_strict() -> Check:
         f"enumeration, optimal human, all weak orderings × set pairs, universes 1..{ENUM_UNIVERSE}",
         set(strict2) == {"B3"} and set(strict1) <= {"B2", "B3"},
         f"|C_H| ≥ 2: {dict(strict2)}; |C_H| = 1: {dict(strict1)}",
+    )
+
+
+def check_c7_both_cases() -> Check:
+    """Both cases of C7 occur: B3 with |C_H| ≥ 2, and exactly B2 with |C_H| = 1."""
+    codes = _worst_case_codes()
+    strict2, strict1 = codes["strict, |C_H| ≥ 2"], codes["strict, |C_H| = 1"]
+    return check_true(
+        "C7, both cases occur: strictly worst c_H gives B3 (|C_H| ≥ 2) and B2 (|C_H| = 1), "
+        "and with |C_H| = 1 only B2",
+        f"enumeration, universes 1..{ENUM_UNIVERSE}",
+        strict2["B3"] > 0 and strict1["B2"] > 0 and set(strict1) == {"B2"},
+        f"|C_H| ≥ 2: {dict(strict2)}; |C_H| = 1: {dict(strict1)}",
+    )
+
+
+def check_b2_only_via_ties() -> Check:
+    """Weakly worst, not best, B2: only with |C_H| = 1 or a tie of c_H inside C_H (both occur)."""
+    routes = _worst_case_codes()["weak B2, by route"]
+    return check_true(
+        "B2 (c_H weakly worst, not best in C_R) only via a tie inside C_H or |C_H| = 1, "
+        "and both routes occur",
+        f"enumeration, universes 1..{ENUM_UNIVERSE}",
+        routes["neither"] == 0 and routes["tie in C_H"] > 0 and routes["|C_H| = 1"] > 0,
+        f"B2 tuples by route: {dict(routes)}",
     )
 
 
@@ -287,7 +317,15 @@ EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
         "checked exhaustively within universes of n ≤ 4 elements (all weak orderings × set pairs)",
     ),
     (
+        check_c7_both_cases,
+        "checked exhaustively within universes of n ≤ 4 elements (all weak orderings × set pairs)",
+    ),
+    (
         check_c7_weak,
+        "checked exhaustively within universes of n ≤ 4 elements (all weak orderings × set pairs)",
+    ),
+    (
+        check_b2_only_via_ties,
         "checked exhaustively within universes of n ≤ 4 elements (all weak orderings × set pairs)",
     ),
     (check_at_most_uniform, "checked exhaustively within |C_R| = 2..5 (symbolic β-certificates)"),
@@ -316,6 +354,16 @@ def verify() -> list[Check]:
 
 def test_c7_strict() -> None:
     check = check_c7_strict()
+    assert check.passed, check.detail
+
+
+def test_c7_both_cases() -> None:
+    check = check_c7_both_cases()
+    assert check.passed, check.detail
+
+
+def test_b2_only_via_ties() -> None:
+    check = check_b2_only_via_ties()
     assert check.passed, check.detail
 
 

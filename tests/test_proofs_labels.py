@@ -9,10 +9,17 @@ false Coq theorem does not compile.
 from __future__ import annotations
 
 import importlib
+import re
 from pathlib import Path
 
+import hypothesis.strategies as st
+import numpy as np
 import pytest
 import sympy as sp
+from hypothesis import given
+
+from csmisspec_theory.core.beliefs import Prior
+from csmisspec_theory.core.inference import posterior_values
 
 proofs = importlib.import_module("proofs")
 common = importlib.import_module("proofs._common")
@@ -71,8 +78,9 @@ def test_small_worlds_labels_statically() -> None:
         module = importlib.import_module("proofs.proof_small_worlds")
     except Exception as exc:  # the package is being refactored; its import is not ours
         pytest.skip(f"proof_small_worlds does not import: {exc}")
-    for _check, evidence in module.EVIDENCE:
-        assert common.evidence_kind(evidence) == "instance certificate"
+    kinds = {fn.__name__: common.evidence_kind(evidence) for fn, evidence in module.EVIDENCE}
+    assert kinds.pop("check_package_classifier") == "checked exhaustively within"
+    assert set(kinds.values()) == {"instance certificate"}
 
 
 def test_labels_are_not_stronger_than_the_method() -> None:
@@ -256,3 +264,124 @@ def test_admitted_and_axioms_are_rejected(tmp_path: Path) -> None:
     run = proof_coq.compile_file(cheat, ["t"])
     assert not run.ok
     assert "cheat" in {a.rsplit(".", 1)[-1] for a in run.nonstandard_axioms}
+
+
+# --------------------------------------------------------------------------------------------
+# The docs' evidence tables and proof_coq.md say what `verify` checks
+# --------------------------------------------------------------------------------------------
+
+ROOT = Path(__file__).resolve().parent.parent
+KINDS_OUTSIDE_VERIFY = {"property test", "reproduction"}
+TABLE_HEADING = "## What checks it: evidence per claim"
+
+
+def _evidence_tables() -> list[tuple[str, list[list[str]]]]:
+    """The evidence table of each docs page: rows of (claim, kind, bounds, where) cells."""
+    out = []
+    for page in ("symmetry.md", "worst-case.md"):
+        text = (ROOT / "docs" / "explanation" / page).read_text(encoding="utf-8")
+        section = text[text.index(TABLE_HEADING) :]
+        rows = []
+        for line in section.splitlines()[1:]:
+            if line.startswith("## "):
+                break
+            if not line.startswith("| ") or line.startswith(("| claim", "| ---")):
+                continue
+            cells = [c.strip().replace("\\|", "|") for c in re.split(r"(?<!\\)\|", line)[1:-1]]
+            assert len(cells) == 4, (page, line)
+            rows.append(cells)
+        out.append((page, rows))
+    return out
+
+
+def _labels(module: str) -> dict[str, str]:
+    mod = importlib.import_module(f"proofs.{module}")
+    return {fn.__name__: evidence for fn, evidence in mod.EVIDENCE}
+
+
+def _test_exists(reference: str) -> bool:
+    file, _, name = reference.partition("::")
+    path = ROOT / file
+    return path.is_file() and re.search(rf"^def {name}\(", path.read_text(), re.M) is not None
+
+
+def test_docs_evidence_tables_match_verify() -> None:
+    """Each row's kind and bounds are those the cited check's label (what `verify` prints)."""
+    coq_theorems = {(g.file, t) for g in proof_coq.GROUPS for t in g.theorems}
+    cited: dict[str, set[str]] = {}
+    for page, rows in _evidence_tables():
+        assert len(rows) >= 10, page
+        for claim, kind, bounds, where in rows:
+            checks = re.findall(r"`(proof_\w+)\.(check_\w+)`", where)
+            coq = re.findall(r"`proofs/coq/(\w+\.v)` \(([^)]*)\)", where)
+            tests = re.findall(r"`(tests/\w+\.py::\w+)`", where)
+            assert checks or coq or tests or kind == "reproduction", (page, claim)
+            for module, name in checks:
+                label = _labels(module)[name]
+                assert common.evidence_kind(label) == kind, (page, claim, label)
+                # "bounds (tool)": the bounds and the tool both in the label
+                parts = re.fullmatch(r"(.*?)(?: \((\w+)\))?", bounds)
+                assert parts is not None
+                base, tool = parts.groups()
+                assert base in label, (page, claim, bounds, label)
+                assert tool is None or tool in label, (page, claim, bounds, label)
+                cited.setdefault(module, set()).add(name)
+            for file, names in coq:
+                assert kind == "proved for all sizes", (page, claim)
+                for theorem in re.findall(r"`(\w+)`", names):
+                    assert (file, theorem) in coq_theorems, (page, file, theorem)
+            for reference in tests:
+                assert kind == "property test", (page, claim)
+                assert _test_exists(reference), reference
+            if kind not in KINDS_OUTSIDE_VERIFY:
+                assert kind in common.EVIDENCE_KINDS, (page, claim, kind)
+    # every check of the two modules these pages are about has its row
+    for module in ("proof_antisymmetry", "proof_worst_case"):
+        assert cited[module] == set(_labels(module)), module
+
+
+def test_proof_coq_md_links_coq_sympy_and_property_tests() -> None:
+    """Each theorem section of proof_coq.md links its Coq file, its bounded checks (which
+    exist and are in `verify`) and property tests (which exist)."""
+    text = (ROOT / "proofs" / "proof_coq.md").read_text(encoding="utf-8")
+    sections = re.split(r"^### ", text, flags=re.M)[1:]
+    assert len(sections) == 5
+    coq_files = {g.file for g in proof_coq.GROUPS}
+    for section in sections:
+        title = section.splitlines()[0]
+        coq = re.findall(r"\[`coq/(\w+\.v)`\]\(coq/\w+\.v\)", section)
+        assert coq, title
+        assert set(coq) <= coq_files, title
+        assert all((ROOT / "proofs" / "coq" / f).is_file() for f in coq)
+        checks = re.findall(r"\[`(proof_\w+)\.py`\]\(proof_\w+\.py\) `(check_\w+)`", section)
+        assert checks, title
+        for module, name in checks:
+            assert name in _labels(module), (title, module, name)
+        tests = re.findall(r"\[`(tests/\w+\.py::\w+)`\]\(\.\./tests/\w+\.py\)", section)
+        assert tests, title
+        assert all(_test_exists(t) for t in tests), title
+        theorems = {t for g in proof_coq.GROUPS if g.file in coq for t in g.theorems}
+        named = set(re.findall(r"`(\w+)`", section.split("**Checked the same way**")[0]))
+        assert theorems & named, title
+
+
+@given(
+    values=st.lists(
+        st.floats(-50.0, 50.0, allow_nan=False, allow_infinity=False), min_size=2, max_size=8
+    ),
+    beta=st.floats(0.0, 20.0),
+)
+def test_package_worst_choice_likelihood_at_most_uniform(values: list[float], beta: float) -> None:
+    """The package's posterior obeys the Boltzmann bound (Boltzmann.v): with θ_1 giving the
+    values and θ_0 all-equal values (likelihood exactly 1/n) under a uniform prior,
+    B(θ_1)/B(θ_0) = n · P(c | θ_1, C), so a worst c must give B(θ_1) ≤ B(θ_0)."""
+    n = len(values)
+    worst = int(np.argmin(values))
+    prior = Prior(np.array([[1.0], [0.0]]))
+    u = np.array([values, [0.0] * n])
+    belief = posterior_values(u, worst, prior, beta)
+    assert belief.probs[0] <= belief.probs[1] * (1 + 1e-12)
+    if beta > 0 and sum(v == values[worst] for v in values) == 1:
+        gap = min(v - values[worst] for v in values if v != values[worst])
+        if beta * gap > 1e-6:  # strictly worst by a margin floats resolve: strictly below
+            assert belief.probs[0] < belief.probs[1]
