@@ -64,6 +64,7 @@ from csmisspec_theory.errors import (
     ImpossibleRequestError,
     InvalidArgumentError,
     InvalidTypeError,
+    MissingFileError,
     MissingRewardError,
     UndefinedMeasureError,
 )
@@ -133,7 +134,13 @@ from csmisspec_theory.worlds.gridworld import (
 )
 
 if TYPE_CHECKING:
-    from csmisspec_theory.reproduction import ReproductionConfig, ReproductionResult, reproduce
+    from csmisspec_theory.reproduction import (
+        LoadedResults,
+        ReproductionConfig,
+        ReproductionResult,
+        load_results,
+        reproduce,
+    )
     from csmisspec_theory.version import __version__
 
 _LAZY = {
@@ -141,6 +148,8 @@ _LAZY = {
     "ReproductionConfig": "csmisspec_theory.reproduction",
     "ReproductionResult": "csmisspec_theory.reproduction",
     "reproduce": "csmisspec_theory.reproduction",
+    "LoadedResults": "csmisspec_theory.reproduction",
+    "load_results": "csmisspec_theory.reproduction",
 }
 
 
@@ -187,9 +196,11 @@ __all__ = [
     "ImpossibleRequestError",
     "InvalidArgumentError",
     "InvalidTypeError",
+    "LoadedResults",
     "Location",
     "MarginalAvailabilityRobot",
     "MaskClassification",
+    "MissingFileError",
     "MissingRewardError",
     "MisspecificationClass",
     "Observation",
@@ -236,6 +247,7 @@ __all__ = [
     "inattention_masks",
     "linear_rewards",
     "load_lava",
+    "load_results",
     "log_bayes_factor",
     "log_evidence",
     "log_partition",

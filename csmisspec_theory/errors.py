@@ -15,6 +15,7 @@ __all__ = [
     "InvalidArgumentError",
     "InvalidTypeError",
     "MissingExtraError",
+    "MissingFileError",
     "MissingRewardError",
     "UndefinedMeasureError",
     "describe_os_error",
@@ -64,6 +65,10 @@ class UndefinedMeasureError(CsMisspecError, ValueError):
     Raised when evaluating a DETECTABLE tuple: the human's choice is not in the robot's set, so
     the robot's belief ``B_R`` does not exist.
     """
+
+
+class MissingFileError(CsMisspecError, FileNotFoundError):
+    """A file the caller named does not exist (also a :class:`FileNotFoundError`)."""
 
 
 class MissingExtraError(CsMisspecError, ImportError):

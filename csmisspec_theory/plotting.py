@@ -24,6 +24,8 @@ import numpy.typing as npt  # noqa: E402
 
 from csmisspec_theory.core.beliefs import Prior  # noqa: E402
 from csmisspec_theory.core.choices import PAPER_CLASSES  # noqa: E402
+from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError  # noqa: E402
+from csmisspec_theory.validation import check_index, float_array  # noqa: E402
 
 if TYPE_CHECKING:
     from csmisspec_theory.reproduction.run import FigureData
@@ -93,14 +95,115 @@ def plot_trajectories(
 
 def plot_belief(
     ax: Any,
-    probs: npt.NDArray[np.float64],
+    probs: npt.ArrayLike,
     prior: Prior,
-    theta_star: npt.NDArray[np.float64],
+    theta_star: npt.ArrayLike,
     title: str = "",
+    *,
+    dims: tuple[int, int] | None = None,
+    names: Sequence[str] | None = None,
 ) -> None:
-    """A belief over the ``(w_lava, w_alive)`` circle; opacity ∝ probability (paper's Figs. 6–8)."""
+    """Draw a belief over any prior's grid: the paper's circle, or a heat-map of a 2-D slice.
+
+    The paper's prior (``d = 3`` with its points on the unit circle of ``(w_lava, w_alive)`` and
+    one ``w_goal``) is drawn as in Figs. 6–8: the circle, each point's opacity ∝ probability.
+    Any other prior is drawn as a heat-map over two parameter dimensions ``dims``: the belief
+    is marginalised onto the distinct ``(θ_i, θ_j)`` values (summing over the other
+    dimensions), each cell coloured by its probability and cells with no grid point left blank.
+    A one-dimensional prior is drawn as a stem plot of probability against ``θ``. ``θ*`` is
+    marked with a cross.
+
+    Args:
+        ax: A matplotlib axes.
+        probs: The belief's probabilities, one per prior point, shape ``(K,)``.
+        prior: The prior whose grid the belief is over.
+        theta_star: The true parameters, shape ``(d,)``.
+        title: The axes' title, if any.
+        dims: The two dimensions of the slice; default ``(0, 2)`` for ``d = 3`` (the paper's
+            ``w_lava`` and ``w_alive``), else ``(0, 1)``.
+        names: A label per dimension; default ``w_lava, w_goal, w_alive`` for ``d = 3``, else
+            ``θ_0, θ_1, …``.
+
+    Raises:
+        InvalidTypeError: For a prior that is not a :class:`Prior` or non-numeric input.
+        InvalidArgumentError: For probabilities or ``θ*`` of the wrong shape, or bad ``dims``.
+    """
+    if not isinstance(prior, Prior):
+        raise InvalidTypeError(f"prior must be a Prior, got {type(prior).__name__}")
     th = prior.thetas
-    p = np.asarray(probs, dtype=np.float64)
+    k, d = th.shape
+    p = float_array(probs, "probs", 1)
+    if p.shape != (k,):
+        raise InvalidArgumentError(
+            f"probs must have one entry per prior point ({k}), got {p.shape}"
+        )
+    star = float_array(theta_star, "theta_star", 1)
+    if star.shape != (d,):
+        raise InvalidArgumentError(f"theta_star must have shape ({d},), got {star.shape}")
+    labels = (
+        list(names)
+        if names is not None
+        else (["w_lava", "w_goal", "w_alive"] if d == 3 else [f"θ_{i}" for i in range(d)])
+    )
+    if len(labels) != d:
+        raise InvalidArgumentError(f"names must name the {d} dimensions, got {len(labels)}")
+    if d == 3 and dims in (None, (0, 2)) and _on_circle(th):
+        _plot_circle(ax, p, th, star)
+    elif d == 1:
+        ax.vlines(th[:, 0], 0.0, p, color=(0.85, 0.65, 0.13))
+        ax.plot(th[:, 0], p, "o", color=(0.85, 0.65, 0.13), ms=3)
+        ax.axvline(star[0], color="k", lw=0.8, ls="--", label="θ*")
+        ax.set_xlabel(labels[0], fontsize=8)
+        ax.set_ylabel("probability", fontsize=8)
+    else:
+        i, j = _slice_dims(dims, d)
+        xs, x_at = np.unique(th[:, i], return_inverse=True)
+        ys, y_at = np.unique(th[:, j], return_inverse=True)
+        heat = np.zeros((ys.size, xs.size))
+        np.add.at(heat, (y_at, x_at), p)
+        seen = np.zeros_like(heat, dtype=bool)
+        seen[y_at, x_at] = True
+        mesh = ax.pcolormesh(
+            _edges(xs), _edges(ys), np.ma.masked_array(heat, ~seen), cmap="YlOrBr", shading="flat"
+        )
+        ax.figure.colorbar(mesh, ax=ax, label="probability")
+        ax.scatter([star[i]], [star[j]], marker="x", color="k", s=40, label="θ*")
+        ax.set_xlabel(labels[i], fontsize=8)
+        ax.set_ylabel(labels[j], fontsize=8)
+    ax.tick_params(labelsize=7)
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def _on_circle(th: npt.NDArray[np.float64]) -> bool:
+    """Whether a 3-d grid is the paper's: unit circle in (w_lava, w_alive), one w_goal."""
+    radius = th[:, 0] ** 2 + th[:, 2] ** 2
+    return bool(np.allclose(radius, 1.0, atol=1e-9) and np.ptp(th[:, 1]) == 0.0)
+
+
+def _slice_dims(dims: tuple[int, int] | None, d: int) -> tuple[int, int]:
+    if dims is None:
+        return (0, 2) if d == 3 else (0, 1)
+    if not isinstance(dims, tuple | list) or len(dims) != 2:
+        raise InvalidTypeError(f"dims must be a pair of dimension indices, got {dims!r}")
+    i, j = check_index(dims[0], d, "dims[0]"), check_index(dims[1], d, "dims[1]")
+    if i == j:
+        raise InvalidArgumentError(f"dims must be two different dimensions, got {dims!r}")
+    return i, j
+
+
+def _edges(centres: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    """Cell edges around sorted distinct centres (midpoints; a unit cell for one centre)."""
+    if centres.size == 1:
+        return np.array([centres[0] - 0.5, centres[0] + 0.5])
+    mid = (centres[1:] + centres[:-1]) / 2.0
+    return np.concatenate([[2 * centres[0] - mid[0]], mid, [2 * centres[-1] - mid[-1]]])
+
+
+def _plot_circle(
+    ax: Any, p: npt.NDArray[np.float64], th: npt.NDArray[np.float64], star: npt.NDArray[np.float64]
+) -> None:
+    """The paper's Figs. 6–8: the (w_lava, w_alive) circle, opacity ∝ probability."""
     peak = float(p.max()) if p.size and p.max() > 0 else 1.0
     ax.plot(np.cos(np.linspace(0, 2 * np.pi, 200)), np.sin(np.linspace(0, 2 * np.pi, 200)),
             color="0.85", lw=0.8)  # fmt: skip
@@ -108,7 +211,7 @@ def plot_belief(
     colors[:, :3] = (0.85, 0.65, 0.13)
     colors[:, 3] = np.clip(p / peak, 0.03, 1.0)
     ax.scatter(th[:, 0], th[:, 2], s=36, c=colors, edgecolors="none")
-    ax.scatter([theta_star[0]], [theta_star[2]], marker="x", color="k", s=40, label="θ*")
+    ax.scatter([star[0]], [star[2]], marker="x", color="k", s=40, label="θ*")
     ax.axhline(0, color="0.9", lw=0.5)
     ax.axvline(0, color="0.9", lw=0.5)
     ax.set_xlabel("w_lava", fontsize=8)
@@ -116,9 +219,6 @@ def plot_belief(
     ax.set_aspect("equal")
     ax.set_xlim(-1.2, 1.2)
     ax.set_ylim(-1.2, 1.2)
-    ax.tick_params(labelsize=7)
-    if title:
-        ax.set_title(title, fontsize=9)
 
 
 def plot_boxes(

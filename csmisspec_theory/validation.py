@@ -13,7 +13,10 @@ from __future__ import annotations
 
 import math
 import numbers
-from typing import Any, TypeGuard
+import os
+from collections.abc import Iterable, Mapping, Set
+from pathlib import Path
+from typing import Any, TypeGuard, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -21,11 +24,17 @@ import numpy.typing as npt
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 
 __all__ = [
+    "MAX_MAGNITUDE",
     "TIE_TOL",
+    "as_array",
     "as_int",
+    "as_path",
+    "as_sequence",
     "check_beta",
     "check_index",
+    "check_real",
     "check_rng",
+    "check_size",
     "check_tol",
     "float_array",
     "is_real",
@@ -41,6 +50,19 @@ are float sums whose last digit depends on summation order; SPEC §2.3, §2.5, �
 """
 
 
+MAX_MAGNITUDE = 1e100
+"""The magnitude cap of the boundaries whose products and sums could overflow float64.
+
+Where a value is multiplied and summed further (a gridworld's ``θ`` summed over a horizon, the
+reward of a choice), a cap of ``1e100`` keeps every result finite (float64 ends near
+``1.8e308``), so an accepted input never gives an ``inf`` or ``NaN`` result. Larger values are
+refused with :class:`~csmisspec_theory.errors.InvalidArgumentError`; rescale the problem
+instead (the classification and the argmax are invariant to a positive scale). Boundaries that
+guard their own arithmetic (the prior's weights, the log-space posterior) accept any finite
+float.
+"""
+
+
 def is_real(value: object) -> TypeGuard[numbers.Real]:
     """Whether ``value`` is a real number, excluding ``bool``.
 
@@ -51,17 +73,163 @@ def is_real(value: object) -> TypeGuard[numbers.Real]:
 
 
 def as_int(value: object, name: str) -> int:
-    """Return ``value`` as a Python int, rejecting bools, floats and non-numbers."""
+    """Return ``value`` as a Python int, rejecting bools, floats and non-numbers.
+
+    Raises:
+        InvalidTypeError: If ``value`` is not an integer (``True`` and ``2.0`` are not).
+    """
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise InvalidTypeError(f"{name} must be an integer, got {value!r} ({type(value).__name__})")
     return int(value)
 
 
+def check_size(value: object, name: str, *, low: int = 1, limit: int) -> int:
+    """An integer count in ``low..limit``: a size with a stated limit.
+
+    Sizes that allocate memory or time in proportion (a grid of ``k`` parameters, ``n``
+    samples, a horizon) are capped so that a typo fails at once with a clear message instead
+    of a ``MemoryError`` or a run that never ends.
+
+    Raises:
+        InvalidTypeError: If ``value`` is not an integer.
+        InvalidArgumentError: If it is outside ``low..limit``.
+
+    Examples:
+        >>> check_size(8, "k", limit=10)
+        8
+    """
+    n = as_int(value, name)
+    if n < low:
+        raise InvalidArgumentError(f"{name} must be at least {low}, got {n}")
+    if n > limit:
+        raise InvalidArgumentError(
+            f"{name} = {n} is over the limit of {limit:,} (the cost grows with {name}); "
+            f"use at most {limit:,}"
+        )
+    return n
+
+
+def check_real(
+    value: object,
+    name: str,
+    *,
+    low: float | None = None,
+    high: float | None = None,
+    allow_inf: bool = False,
+    max_magnitude: float | None = None,
+) -> float:
+    """A real number (not ``bool``, not NaN), optionally capped in magnitude.
+
+    Args:
+        value: The number.
+        name: The argument's name, for messages.
+        low: The smallest accepted value, if any (inclusive).
+        high: The largest accepted value, if any (inclusive).
+        allow_inf: Whether ``±inf`` is accepted (then only the bounds apply to it).
+        max_magnitude: The largest accepted finite magnitude, if any (e.g.
+            :data:`MAX_MAGNITUDE`).
+
+    Returns:
+        ``value`` as a float.
+
+    Raises:
+        InvalidTypeError: If ``value`` is not a real number.
+        InvalidArgumentError: If it is NaN, infinite (unless allowed), over ``max_magnitude``,
+            too large for a float, or outside ``low..high``.
+
+    Examples:
+        >>> check_real(2, "x", low=0)
+        2.0
+    """
+    if not is_real(value):
+        raise InvalidTypeError(
+            f"{name} must be a real number, got {value!r} ({type(value).__name__})"
+        )
+    try:
+        x = float(value)
+    except OverflowError:
+        raise InvalidArgumentError(f"{name} is too large for a float; rescale it") from None
+    if math.isnan(x):
+        raise InvalidArgumentError(f"{name} must be finite, got NaN")
+    if math.isinf(x):
+        if not allow_inf:
+            raise InvalidArgumentError(f"{name} must be finite, got {x}")
+    elif max_magnitude is not None and abs(x) > max_magnitude:
+        raise InvalidArgumentError(f"{name} = {x:g} is over {max_magnitude:g} in magnitude")
+    if low is not None and x < low:
+        raise InvalidArgumentError(f"{name} must be at least {low:g}, got {value!r}")
+    if high is not None and x > high:
+        raise InvalidArgumentError(f"{name} must be at most {high:g}, got {value!r}")
+    return x
+
+
+def as_sequence(value: object, name: str, *, allow_empty: bool = True) -> tuple[Any, ...]:
+    """An ordered collection (list, tuple, array, generator...) as a tuple.
+
+    Strings, bytes, mappings and sets are refused: a string is not a sequence of items here, a
+    mapping iterates over its keys and a set has no reliable order.
+
+    Raises:
+        InvalidTypeError: If ``value`` is not an ordered iterable.
+        InvalidArgumentError: If it is empty and ``allow_empty`` is false.
+
+    Examples:
+        >>> as_sequence([1, 2], "pairs")
+        (1, 2)
+    """
+    if isinstance(value, str | bytes | bytearray | Mapping | Set) or value is None:
+        raise InvalidTypeError(
+            f"{name} must be an ordered collection (a list or tuple), got {type(value).__name__}"
+        )
+    if isinstance(value, np.ndarray):
+        if value.ndim == 0:
+            raise InvalidTypeError(f"{name} must be an ordered collection, got a 0-d array")
+        items: tuple[Any, ...] = tuple(value)
+    else:
+        try:
+            items = tuple(cast(Iterable[Any], value))
+        except TypeError:
+            raise InvalidTypeError(
+                f"{name} must be an ordered collection (a list or tuple), got "
+                f"{type(value).__name__}"
+            ) from None
+    if not items and not allow_empty:
+        raise InvalidArgumentError(f"{name} is empty; it needs at least one item")
+    return items
+
+
+def as_path(value: object, name: str = "path") -> Path:
+    """A file-system path (``str`` or ``os.PathLike``) as a :class:`~pathlib.Path`.
+
+    Raises:
+        InvalidTypeError: If ``value`` is not a string or path-like.
+        InvalidArgumentError: If it is the empty string or holds a NUL character.
+    """
+    if isinstance(value, bool) or not isinstance(value, str | os.PathLike):
+        raise InvalidTypeError(
+            f"{name} must be a path (str or os.PathLike), got {type(value).__name__}"
+        )
+    text = os.fspath(value)
+    if isinstance(text, bytes):
+        raise InvalidTypeError(f"{name} must be a text path, got bytes")
+    if not text or "\x00" in text:
+        raise InvalidArgumentError(f"{name} must be a non-empty path without NUL, got {text!r}")
+    return Path(text)
+
+
 def check_beta(beta: object, name: str = "beta") -> float:
-    """A rationality ``β``: a real ``≥ 0`` or ``+inf``."""
+    """A rationality ``β``: a real ``≥ 0`` or ``+inf``.
+
+    Raises:
+        InvalidTypeError: If ``beta`` is not a real number.
+        InvalidArgumentError: If it is NaN or negative.
+    """
     if not is_real(beta):
         raise InvalidTypeError(f"{name} must be a real number, got {beta!r}")
-    b = float(beta)
+    try:
+        b = float(beta)
+    except OverflowError:
+        b = math.nan
     if math.isnan(b) or b < 0:
         raise InvalidArgumentError(f"{name} must be a non-negative number or +inf, got {beta!r}")
     return b
@@ -71,7 +239,10 @@ def check_tol(tol: object, name: str = "tol") -> float:
     """A tie tolerance: a finite or infinite real ``≥ 0`` (not NaN)."""
     if not is_real(tol):
         raise InvalidTypeError(f"{name} must be a real number, got {tol!r}")
-    t = float(tol)
+    try:
+        t = float(tol)
+    except OverflowError:
+        t = math.inf
     if math.isnan(t) or t < 0:
         raise InvalidArgumentError(f"{name} must be a non-negative number, got {tol!r}")
     return t
@@ -96,17 +267,83 @@ def check_rng(rng: object, name: str = "rng") -> np.random.Generator:
     return rng
 
 
-def float_array(value: Any, name: str, ndim: int) -> npt.NDArray[np.float64]:
-    """Convert to a float64 array of the given rank, rejecting non-numeric and non-finite."""
-    try:
-        arr = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidTypeError(f"{name} must be an array of real numbers, got {value!r}") from None
+def float_array(
+    value: Any, name: str, ndim: int, *, max_magnitude: float | None = None
+) -> npt.NDArray[np.float64]:
+    """Convert to a float64 array of the given rank, rejecting non-real and non-finite entries.
+
+    Accepted entries are real numbers (ints, floats, numpy numbers, bools of a numeric array):
+    strings (``"1.5"``), complex numbers, ``None`` and other objects are refused rather than
+    parsed or truncated, and so are magnitudes over ``max_magnitude`` when it is given
+    (:data:`MAX_MAGNITUDE` where the values are summed further).
+
+    Raises:
+        InvalidTypeError: For a non-numeric entry, a string or a complex number.
+        InvalidArgumentError: For a ragged nesting, the wrong rank, a NaN, an infinity or a
+            magnitude over ``max_magnitude``.
+
+    Examples:
+        >>> float_array([[1, 2]], "x", 2)
+        array([[1., 2.]])
+    """
+    if isinstance(value, np.ndarray):
+        raw = value
+    else:
+        if isinstance(value, str | bytes):
+            raise InvalidTypeError(f"{name} must be an array of real numbers, got {value!r}")
+        try:
+            raw = np.asarray(value)
+        except (TypeError, ValueError, OverflowError):
+            raise InvalidArgumentError(
+                f"{name} must be a regular (non-ragged) array of real numbers"
+            ) from None
+    kind = raw.dtype.kind
+    if kind == "O":
+        flat = raw.ravel()
+        bad = next((x for x in flat if not (is_real(x) or isinstance(x, bool | np.bool_))), None)
+        if bad is not None or (flat.size == 0 and raw.ndim == 0):
+            raise InvalidTypeError(
+                f"{name} must be an array of real numbers; it holds {bad!r} ({type(bad).__name__})"
+            )
+        try:
+            arr = raw.astype(np.float64)
+        except OverflowError:
+            raise InvalidArgumentError(
+                f"{name} holds a number too large for float64; rescale it"
+            ) from None
+        except (TypeError, ValueError):
+            raise InvalidTypeError(f"{name} must be an array of real numbers") from None
+    elif kind in "biuf":
+        arr = np.asarray(raw, dtype=np.float64)
+    else:
+        raise InvalidTypeError(
+            f"{name} must be an array of real numbers, got dtype {raw.dtype} "
+            "(strings and complex numbers are not accepted)"
+        )
     if arr.ndim != ndim:
         raise InvalidArgumentError(f"{name} must be {ndim}-dimensional, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
         raise InvalidArgumentError(f"{name} must be finite; it holds NaN or infinite values")
+    if max_magnitude is not None and arr.size and float(np.max(np.abs(arr))) > max_magnitude:
+        raise InvalidArgumentError(
+            f"{name} holds a magnitude over {max_magnitude:g}; rescale it (the argmax and the "
+            "classification are invariant to a positive scale)"
+        )
     return arr
+
+
+def as_array(value: Any, name: str) -> npt.NDArray[Any]:
+    """``numpy.asarray(value)``, with a ragged nesting refused by the package's error.
+
+    Raises:
+        InvalidArgumentError: If ``value`` is a ragged nesting (rows of different lengths).
+    """
+    try:
+        return np.asarray(value)
+    except (TypeError, ValueError, OverflowError):
+        raise InvalidArgumentError(
+            f"{name} must be a regular (non-ragged) array, got {value!r:.80}"
+        ) from None
 
 
 def readonly(arr: npt.NDArray[Any]) -> npt.NDArray[Any]:

@@ -50,14 +50,14 @@ def test_goal_termination_reproduces_the_goal_bias_tuple() -> None:
 def test_goal_termination_needs_a_goal_ending_trajectory() -> None:
     w = cs.Gridworld(np.zeros((1, 3)), horizon=2)
     with pytest.raises(cs.InvalidArgumentError, match="goal"):
-        goal_termination([cs.rollout(w, "NN")])
+        goal_termination([cs.rollout(w, ["N", "N"])])
 
 
 def hand_world() -> tuple[cs.Gridworld, list[cs.Trajectory]]:
     """1 × 4 corridor to the goal at (0, 3), lava 0.8 on (0, 2), horizon 5."""
     lava = np.array([[0.0, 0.0, 0.8, 0.0]])
     w = cs.Gridworld(lava, horizon=5)
-    ts = [cs.rollout(w, a) for a in ("EEE", "NNNNN", "ENNNN", "WWEEE")]
+    ts = [cs.rollout(w, list(a)) for a in ("EEE", "NNNNN", "ENNNN", "WWEEE")]
     return w, ts
 
 

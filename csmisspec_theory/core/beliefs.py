@@ -131,9 +131,9 @@ def linear_rewards(thetas: npt.ArrayLike, features: npt.ArrayLike) -> FloatArray
         >>> linear_rewards([[1.0, 2.0]], [[1.0, 1.0], [0.0, 3.0]]).tolist()
         [[3.0, 6.0]]
     """
-    t = np.asarray(thetas, dtype=np.float64)
-    f = np.asarray(features, dtype=np.float64)
-    if t.ndim != 2 or f.ndim != 2 or t.shape[1] != f.shape[1]:
+    t = float_array(thetas, "thetas", 2)
+    f = float_array(features, "features", 2)
+    if t.shape[1] != f.shape[1]:
         raise InvalidArgumentError(
             f"thetas (K, d) and features (n, d) must share d; got {t.shape} and {f.shape}"
         )

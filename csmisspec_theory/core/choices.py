@@ -13,14 +13,13 @@ from __future__ import annotations
 
 import enum
 import itertools
-import math
 from collections.abc import Callable, Hashable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from numbers import Real
 from typing import Any, Generic, TypeVar
 
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, MissingRewardError
-from csmisspec_theory.validation import check_tol
+from csmisspec_theory.validation import check_real, check_tol, float_array
 
 __all__ = [
     "CLASS_CODES",
@@ -233,12 +232,7 @@ def _reward_values(reward: Reward, choices: Sequence[T]) -> dict[T, float]:
                 f"reward of the choice {c!r} must be a real number, got {raw!r} "
                 f"({type(raw).__name__})"
             )
-        value = float(raw)
-        if not math.isfinite(value):
-            raise InvalidArgumentError(
-                f"reward of the choice {c!r} is {value}; rewards must be finite"
-            )
-        values[c] = value
+        values[c] = check_real(raw, f"reward of the choice {c!r}")
     return values
 
 
@@ -252,11 +246,17 @@ def relation(robot: Iterable[T], human: Iterable[T]) -> Relation:
     Returns:
         The :class:`Relation` of ``C_R`` to ``C_H``.
 
+    Raises:
+        InvalidTypeError: If a set is not an iterable of hashable choices (or is a string).
+        InvalidArgumentError: If a set is empty or holds a choice twice.
+
     Examples:
         >>> relation(["a"], ["a", "b"])
         <Relation.SUBSET: 'SUBSET'>
     """
-    r, h = set(robot), set(human)
+    # Order does not matter here, so a set or frozenset is accepted as well as a sequence.
+    r = set(as_choice_set(list(robot) if isinstance(robot, set | frozenset) else robot, "robot"))
+    h = set(as_choice_set(list(human) if isinstance(human, set | frozenset) else human, "human"))
     if r == h:
         return Relation.EQUAL
     if r < h:
@@ -285,6 +285,7 @@ def tie_classes(values: Sequence[float], tol: float = 0.0) -> list[int]:
         [0, 0, 0, 1]
     """
     t = check_tol(tol)
+    values = float_array(values, "values", 1).tolist()
     order = sorted(range(len(values)), key=lambda i: -values[i])
     out = [0] * len(values)
     level = 0

@@ -40,6 +40,7 @@ from csmisspec_theory.errors import (
 )
 from csmisspec_theory.validation import (
     TIE_TOL,
+    as_array,
     check_beta,
     check_index,
     float_array,
@@ -165,7 +166,7 @@ def posterior_values(values: npt.ArrayLike, chosen: int, prior: Prior, beta: flo
         >>> posterior_values([[0.0, 1.0], [0.0, -1.0]], 1, prior).probs.round(4).tolist()
         [0.7311, 0.2689]
     """
-    obs = Observation(np.asarray(values, dtype=np.float64), chosen)
+    obs = Observation(float_array(values, "values", 2), chosen)
     return posterior_sequence([obs], prior, beta)
 
 
@@ -344,7 +345,7 @@ def _check_cases(
     members: npt.ArrayLike, chosen: npt.ArrayLike | Sequence[int], n: int
 ) -> tuple[BoolArray, IntArray]:
     """Validate ``(P, n)`` membership masks and ``(P,)`` chosen columns inside them."""
-    m = np.asarray(members)
+    m = as_array(members, "members")
     if m.dtype != np.bool_:
         raise InvalidTypeError(f"members must be a boolean array, got dtype {m.dtype}")
     if m.ndim != 2 or m.shape[1] != n:

@@ -25,7 +25,7 @@ from csmisspec_theory.core.choices import (
     class_code,
 )
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.validation import check_tol
+from csmisspec_theory.validation import as_array, check_tol, float_array
 
 __all__ = ["MaskClassification", "classification_from_parts", "classify_masks"]
 
@@ -160,16 +160,13 @@ def classify_masks(
         ('B3', 0, 2)
     """
     t = check_tol(tol)
-    try:
-        v = np.asarray(values, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidTypeError("values must be an array of real rewards") from None
-    if v.ndim != 1 or v.size == 0 or not np.all(np.isfinite(v)):
+    v = float_array(values, "values", 1)
+    if v.size == 0:
         raise InvalidArgumentError(
             f"values must be a non-empty 1-d array of finite rewards, got shape {v.shape}"
         )
-    r = np.asarray(robot)
-    h = np.asarray(human)
+    r = as_array(robot, "robot")
+    h = as_array(human, "human")
     if r.dtype != np.bool_ or h.dtype != np.bool_:
         raise InvalidTypeError("robot and human must be boolean membership masks")
     if r.shape != h.shape or r.ndim != 2 or r.shape[1] != v.size:

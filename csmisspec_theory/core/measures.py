@@ -123,7 +123,15 @@ def entropy_change(belief_h: Belief, belief_r: Belief) -> float:
         >>> b_h = posterior([[0.0], [1.0]], 1, prior)
         >>> entropy_change(b_h, b_h)
         0.0
+
+    Raises:
+        InvalidTypeError: If either argument is not a :class:`Belief`.
     """
+    if not isinstance(belief_h, Belief) or not isinstance(belief_r, Belief):
+        raise InvalidTypeError(
+            "belief_h and belief_r must be Belief objects, got "
+            f"{type(belief_h).__name__} and {type(belief_r).__name__}"
+        )
     return belief_h.entropy() - belief_r.entropy()
 
 
@@ -134,13 +142,8 @@ def true_return(theta_star: npt.ArrayLike, plan_features: npt.ArrayLike) -> floa
         >>> true_return([1.0, -2.0], [3.0, 1.0])
         1.0
     """
-    t = np.asarray(theta_star, dtype=np.float64).reshape(1, -1)
-    f = np.asarray(plan_features, dtype=np.float64).reshape(1, -1)
-    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(f))):
-        raise InvalidArgumentError(
-            "theta_star and the plan's features must be finite; got "
-            f"{t[0].tolist()} and {f[0].tolist()}"
-        )
+    t = float_array(theta_star, "theta_star", 1).reshape(1, -1)
+    f = float_array(plan_features, "plan_features", 1).reshape(1, -1)
     return float(linear_rewards(t, f)[0, 0])
 
 
@@ -205,8 +208,8 @@ class ChoicePlanner:
     """
 
     def __init__(self, options: npt.ArrayLike) -> None:
-        opts = np.asarray(options, dtype=np.float64)
-        if opts.ndim != 2 or opts.shape[0] == 0 or not np.all(np.isfinite(opts)):
+        opts = float_array(options, "options", 2).copy()
+        if opts.shape[0] == 0:
             raise InvalidArgumentError(
                 f"options must be a non-empty (n, d) array of finite values, got shape {opts.shape}"
             )
@@ -215,13 +218,13 @@ class ChoicePlanner:
 
     def plan(self, thetas: FloatArray) -> tuple[list[int], FloatArray]:
         """The chosen option of each row of ``thetas`` ``(M, d)``: its index and its features."""
-        values = linear_rewards(np.asarray(thetas, dtype=np.float64), self.options)
+        values = linear_rewards(float_array(thetas, "thetas", 2), self.options)
         best = np.argmax(values >= values.max(axis=1, keepdims=True) - TIE_TOL, axis=1)
         return [int(b) for b in best], self.options[best].copy()
 
     def __call__(self, theta: FloatArray) -> FloatArray:
         """The features of the option chosen for one parameter vector ``theta`` ``(d,)``."""
-        _, feats = self.plan(np.asarray(theta, dtype=np.float64).reshape(1, -1))
+        _, feats = self.plan(float_array(theta, "theta", 1).reshape(1, -1))
         chosen: FloatArray = feats[0]
         return chosen
 

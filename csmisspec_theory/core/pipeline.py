@@ -44,7 +44,7 @@ from csmisspec_theory.core.measures import (
 )
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
-from csmisspec_theory.validation import TIE_TOL, check_tol, float_array, readonly
+from csmisspec_theory.validation import TIE_TOL, as_array, check_tol, float_array, readonly
 
 __all__ = [
     "ChoiceProblem",
@@ -166,8 +166,8 @@ class ChoiceProblem:
 
 
 def _check_masks(problem: ChoiceProblem, robot: Any, human: Any) -> tuple[BoolArray, BoolArray]:
-    r = np.asarray(robot)
-    h = np.asarray(human)
+    r = as_array(robot, "robot")
+    h = as_array(human, "human")
     if r.dtype != np.bool_ or h.dtype != np.bool_:
         raise InvalidTypeError("robot and human must be boolean membership masks")
     n = problem.size

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -10,9 +11,14 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import Belief, BeliefBatch
-from csmisspec_theory.core.choices import Classification, MisspecificationClass
+from csmisspec_theory.core.choices import (
+    LOCATIONS,
+    RELATIONS,
+    Classification,
+    MisspecificationClass,
+)
 from csmisspec_theory.core.masks import MaskClassification
-from csmisspec_theory.errors import InvalidArgumentError
+from csmisspec_theory.errors import InvalidArgumentError, require
 
 __all__ = ["EvaluationBatch", "PairEvaluation"]
 
@@ -79,6 +85,63 @@ class EvaluationBatch:
     def human_choice(self) -> IntArray:
         """Master index of each tuple's human choice ``c_H``, ``(P,)``."""
         return self.classification.human_choice
+
+    def to_frame(self) -> Any:
+        """The batch as a :class:`pandas.DataFrame`, one row a tuple (needs the ``sweep`` extra).
+
+        Columns: ``code``, ``relation``, ``optimum`` (strings: ``"A1"``, ``"SUBSET"``...),
+        ``robot`` and ``human`` (tuples of master indices), ``human_choice`` and ``best``
+        (master indices), ``entropy_h``, ``entropy_r``, ``entropy_change``, ``return_h``,
+        ``return_r``, ``regret``, ``plan_h`` and ``plan_r`` (indices into :attr:`plans`), and
+        ``mean_h_0 … mean_h_{d−1}``, ``mean_r_0 …`` (the beliefs' means). The numbers are the
+        batch's own (no copy is rounded).
+
+        Returns:
+            A ``pandas.DataFrame``, with a default ``RangeIndex`` in tuple order (typed
+            ``Any``: pandas is optional and untyped here).
+
+        Raises:
+            MissingExtraError: If pandas is not installed
+                (``pip install 'csmisspec-theory[sweep]'``).
+
+        Examples:
+            >>> from csmisspec_theory import ChoiceProblem, evaluate, OptimalHuman, BoltzmannRobot
+            >>> from csmisspec_theory import Prior, choice_planner
+            >>> prior, options = Prior([[1.0], [-1.0]]), [[0.0], [1.0]]
+            >>> problem = ChoiceProblem(
+            ...     values=[[0.0, 1.0], [0.0, -1.0]], true_values=[0.0, 1.0], prior=prior,
+            ...     theta_star=[1.0], planner=choice_planner(options))
+            >>> batch = evaluate(problem, [[True, True]], [[True, True]],
+            ...     human_model=OptimalHuman(), robot_model=BoltzmannRobot(1.0))
+            >>> frame = batch.to_frame()  # doctest: +SKIP
+            >>> frame.loc[0, "code"], frame.loc[0, "robot"]  # doctest: +SKIP
+            ('EXACT', (0, 1))
+        """
+        require("pandas", "sweep", "EvaluationBatch.to_frame")
+        pd = importlib.import_module("pandas")
+
+        cls = self.classification
+        columns: dict[str, Any] = {
+            "code": [str(c) for c in cls.classes()],
+            "relation": [str(RELATIONS[int(r)]) for r in cls.relation],
+            "optimum": [str(LOCATIONS[int(o)]) for o in cls.optimum],
+            "robot": [tuple(np.flatnonzero(row).tolist()) for row in self.robot],
+            "human": [tuple(np.flatnonzero(row).tolist()) for row in self.human],
+            "human_choice": np.asarray(cls.human_choice, dtype=np.int64),
+            "best": np.asarray(cls.best, dtype=np.int64),
+            "entropy_h": self.entropy_h,
+            "entropy_r": self.entropy_r,
+            "entropy_change": self.entropy_change,
+            "return_h": self.return_h,
+            "return_r": self.return_r,
+            "regret": self.regret,
+            "plan_h": np.asarray(self.plan_h, dtype=np.int64),
+            "plan_r": np.asarray(self.plan_r, dtype=np.int64),
+        }
+        for side, means in (("h", self.mean_h), ("r", self.mean_r)):
+            for j in range(means.shape[1]):
+                columns[f"mean_{side}_{j}"] = means[:, j]
+        return pd.DataFrame(columns)
 
     def objects(self, master: Sequence[Any]) -> list[PairEvaluation]:
         """One :class:`PairEvaluation` per tuple (needs the kept beliefs)."""

@@ -34,7 +34,7 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.choices import MisspecificationClass
 from csmisspec_theory.errors import ImpossibleRequestError, InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.validation import is_real
+from csmisspec_theory.validation import as_sequence, float_array, is_real
 
 __all__ = [
     "IndexPair",
@@ -54,19 +54,25 @@ _MAX_FAILURES = 2000
 
 
 def swap(pair: IndexPair) -> IndexPair:
-    """The swapped tuple ``(C_H, C_R)``: A1 ↔ A2, A3 → A3 (SPEC §2.6)."""
-    return pair[1], pair[0]
+    """The swapped tuple ``(C_H, C_R)``: A1 ↔ A2, A3 → A3 (SPEC §2.6).
+
+    Raises:
+        InvalidTypeError: If ``pair`` is not a sequence of two items.
+
+    Examples:
+        >>> swap(((0,), (0, 1)))
+        ((0, 1), (0,))
+    """
+    items = as_sequence(pair, "pair")
+    if len(items) != 2:
+        raise InvalidTypeError(f"pair must be a tuple (C_R, C_H) of two sets, got {pair!r}")
+    return items[1], items[0]
 
 
 def _values(values: npt.ArrayLike) -> npt.NDArray[np.float64]:
-    try:
-        v = np.asarray(values, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidTypeError("values must be an array of real rewards") from None
-    if v.ndim != 1 or v.size == 0:
+    v = float_array(values, "values", 1)
+    if v.size == 0:
         raise InvalidArgumentError(f"values must be a non-empty 1-d array, got shape {v.shape}")
-    if not np.all(np.isfinite(v)):
-        raise InvalidArgumentError("values must be finite")
     return v
 
 

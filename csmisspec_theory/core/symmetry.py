@@ -22,8 +22,9 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.choices import as_choice_set
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.validation import as_sequence, check_rng, check_size, float_array
 
-__all__ = ["PairSampler", "SymmetricDistribution", "symmetrized"]
+__all__ = ["MAX_SAMPLE_SIZE", "PairSampler", "SymmetricDistribution", "symmetrized"]
 
 T = TypeVar("T", bound=Hashable)
 Pair = tuple[tuple[T, ...], tuple[T, ...]]
@@ -31,6 +32,9 @@ PairSampler = Callable[["np.random.Generator"], tuple[Any, Any]]
 """A pair sampler: ``rng -> (C_x, C_y)``."""
 
 _REL_TOL = 1e-12
+
+MAX_SAMPLE_SIZE = 10**7
+"""The most pairs :meth:`SymmetricDistribution.sample` draws in one call (about 1 GB of list)."""
 
 
 def _key(pair: Pair[T]) -> tuple[frozenset[T], frozenset[T]]:
@@ -65,16 +69,13 @@ class SymmetricDistribution(Generic[T]):
     weights: npt.NDArray[np.float64] | Sequence[float] | None = None
 
     def __post_init__(self) -> None:
-        pairs = [self._as_pair(p, i) for i, p in enumerate(self.pairs)]
+        pairs = [self._as_pair(p, i) for i, p in enumerate(as_sequence(self.pairs, "pairs"))]
         if not pairs:
             raise InvalidArgumentError("the support is empty; give at least one pair")
         if self.weights is None:
             raw = np.ones(len(pairs))
         else:
-            try:
-                raw = np.asarray(self.weights, dtype=np.float64)
-            except (TypeError, ValueError):
-                raise InvalidTypeError("weights must be real numbers") from None
+            raw = float_array(self.weights, "weights", 1)
             if raw.shape != (len(pairs),):
                 raise InvalidArgumentError(
                     f"weights must have one entry per pair ({len(pairs)}), got shape {raw.shape}"
@@ -175,18 +176,19 @@ class SymmetricDistribution(Generic[T]):
 
         Args:
             rng: The random generator (the only source of randomness).
-            size: How many pairs, ``≥ 0``.
+            size: How many pairs, ``0 ≤ size ≤`` :data:`MAX_SAMPLE_SIZE` (a list of pairs
+                costs about 100 bytes a pair; draw larger samples in batches).
 
         Returns:
             A list of ``size`` pairs from the support.
+
+        Raises:
+            InvalidTypeError: If ``rng`` is not a Generator or ``size`` not an integer.
+            InvalidArgumentError: If ``size`` is negative or over :data:`MAX_SAMPLE_SIZE`.
         """
-        if not isinstance(rng, np.random.Generator):
-            raise InvalidTypeError(
-                f"rng must be a numpy.random.Generator, got {type(rng).__name__}"
-            )
-        if isinstance(size, bool) or not isinstance(size, int | np.integer) or size < 0:
-            raise InvalidArgumentError(f"size must be a non-negative integer, got {size!r}")
-        idx = rng.choice(len(self.pairs), size=int(size), p=np.asarray(self.weights))
+        check_rng(rng)
+        n = check_size(size, "size", low=0, limit=MAX_SAMPLE_SIZE)
+        idx = rng.choice(len(self.pairs), size=n, p=np.asarray(self.weights))
         return [self.pairs[int(i)] for i in idx]
 
     def expectation(self, f: Callable[[tuple[T, ...], tuple[T, ...]], float]) -> float:
@@ -241,6 +243,7 @@ def symmetrized(sampler: PairSampler) -> PairSampler:
         raise InvalidTypeError(f"sampler must be callable, got {type(sampler).__name__}")
 
     def sample(rng: np.random.Generator) -> tuple[Any, Any]:
+        check_rng(rng)
         drawn = sampler(rng)
         try:
             x, y = drawn

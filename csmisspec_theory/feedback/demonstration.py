@@ -32,7 +32,7 @@ from csmisspec_theory.core.results import EvaluationBatch, PairEvaluation
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
 from csmisspec_theory.models import BoltzmannRobot, GivenChoices, OptimalHuman
-from csmisspec_theory.validation import TIE_TOL
+from csmisspec_theory.validation import TIE_TOL, as_sequence
 from csmisspec_theory.worlds.gridworld import Trajectory
 from csmisspec_theory.worlds.gridworld.planning import planner_for
 from csmisspec_theory.worlds.gridworld.world import Gridworld, check_thetas
@@ -167,7 +167,7 @@ def evaluate_pairs(
     n = len(items)
     robot_rows: list[IntArray] = []
     human_rows: list[IntArray] = []
-    for p, pair in enumerate(pairs):
+    for p, pair in enumerate(as_sequence(pairs, "pairs")):
         if isinstance(pair, str | bytes) or not isinstance(pair, Sequence) or len(pair) != 2:
             raise InvalidTypeError(f"pairs[{p}] must be a (robot, human) pair, got {pair!r}")
         robot_rows.append(_rows(pair[0], n, f"pairs[{p}] robot set"))

@@ -74,7 +74,7 @@ def goal_termination(master: Sequence[Trajectory]) -> BoolArray:
     Examples:
         >>> import csmisspec_theory as cs
         >>> w = cs.Gridworld(np.zeros((1, 3)), horizon=2)
-        >>> goal_termination([cs.rollout(w, "EE"), cs.rollout(w, "NN")]).tolist()
+        >>> goal_termination([cs.rollout(w, ["E", "E"]), cs.rollout(w, ["N", "N"])]).tolist()
         [True, False]
     """
     items = _trajectories(master)
@@ -116,7 +116,7 @@ def limited_attention(
     Examples:
         >>> import csmisspec_theory as cs
         >>> w = cs.Gridworld(np.zeros((1, 3)), horizon=3)
-        >>> ts = [cs.rollout(w, "EE"), cs.rollout(w, "NNN"), cs.rollout(w, "WEE")]
+        >>> ts = [cs.rollout(w, list(a)) for a in ("EE", "NNN", "WEE")]
         >>> limited_attention(ts, 2, "alive").tolist()
         [False, True, True]
     """

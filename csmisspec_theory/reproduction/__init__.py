@@ -21,6 +21,7 @@ from csmisspec_theory.reproduction.claims import (
 )
 from csmisspec_theory.reproduction.config import PAPER, ReproductionConfig, ReproductionResult
 from csmisspec_theory.reproduction.exact import ExactSummary, exact_enumeration
+from csmisspec_theory.reproduction.loading import LoadedResults, load_results
 from csmisspec_theory.reproduction.run import STAGES, FigureData, figure_data, reproduce
 from csmisspec_theory.reproduction.runs import (
     GoalBiasWorldCheck,
@@ -52,6 +53,7 @@ __all__ = [
     "ExactSummary",
     "FigureData",
     "GoalBiasWorldCheck",
+    "LoadedResults",
     "RandomizedRun",
     "ReproductionConfig",
     "ReproductionResult",
@@ -62,6 +64,7 @@ __all__ = [
     "exact_enumeration",
     "figure_data",
     "goal_bias_tuple",
+    "load_results",
     "nonnegative_int",
     "pair_masks",
     "register_claim",

@@ -70,17 +70,23 @@ class ReproductionConfig:
     """
 
     seed: int = option(0, "Seed of the run's one random generator.", minimum=0)
-    k: int = option(DEFAULT_K, "Points of the prior circle K.", minimum=2)
+    k: int = option(DEFAULT_K, "Points of the prior circle K.", minimum=2, maximum=10**6)
     w_goal: float = option(DEFAULT_W_GOAL, "The prior's fixed goal weight.")
     theta_star_index: int | None = option(
         None, "Index of θ* in the prior circle (default: the point nearest 225°).", minimum=0
     )
     beta: float = option(1.0, "Rationality β (inf: the argmax limit).")
     tuples_per_class: int = option(
-        6, "Tuples of each class per world in the paper run (the paper: 6).", minimum=1
+        6,
+        "Tuples of each class per world in the paper run (the paper: 6).",
+        minimum=1,
+        maximum=10**4,
     )
     samples: int = option(
-        1000, "Tuples of each class in the large run that decides C4–C6 (0: skip).", minimum=0
+        1000,
+        "Tuples of each class in the large run that decides C4–C6 (0: skip).",
+        minimum=0,
+        maximum=10**6,
     )
     a2_mode: Literal["mirror", "independent"] = option(
         "mirror", "A2 tuples as the swaps of the A1 tuples (the paper) or drawn apart."
@@ -92,7 +98,9 @@ class ReproductionConfig:
     exact_n: int = option(
         8, "Master elements enumerated exhaustively per world (0: skip).", minimum=0, maximum=12
     )
-    bootstrap: int = option(2000, "Bootstrap resamples for confidence intervals.", minimum=100)
+    bootstrap: int = option(
+        2000, "Bootstrap resamples for confidence intervals.", minimum=100, maximum=10**6
+    )
     figures: bool = option(True, "Draw the figures (--no-figures skips them).")
 
     def __post_init__(self) -> None:

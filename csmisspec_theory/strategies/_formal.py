@@ -14,6 +14,7 @@ from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.core.choices import MisspecificationClass
 
 __all__ = [
+    "OVERFLOW_SCALE",
     "ChoiceSetPair",
     "choice_set_pairs",
     "choice_sets",
@@ -107,6 +108,23 @@ def rewards(
     )
 
 
+OVERFLOW_SCALE = 1e4
+"""The largest feature magnitude :func:`feature_matrices` draws by default: times a prior entry
+up to ``3`` and summed over up to four dimensions it gives logits up to ``1.2·10⁵``."""
+
+_DEFAULT_FEATURES: st.SearchStrategy[float] = st.one_of(
+    st.integers(-5, 5).map(float),
+    st.floats(-10, 10, allow_nan=False, allow_infinity=False, allow_subnormal=False),
+    st.floats(
+        -OVERFLOW_SCALE,
+        OVERFLOW_SCALE,
+        allow_nan=False,
+        allow_infinity=False,
+        allow_subnormal=False,
+    ),
+)
+
+
 def feature_matrices(
     *,
     min_rows: int = 1,
@@ -122,18 +140,19 @@ def feature_matrices(
         max_rows: Most rows.
         min_dim: Least number of columns ``d``, ``≥ 1``.
         max_dim: Most columns.
-        elements: Strategy for one entry; by default floats in ``[-10, 10]``.
+        elements: Strategy for one entry. By default a mix of three scales: small integers
+            (ties), floats in ``[-10, 10]``, and floats up to :data:`OVERFLOW_SCALE` in
+            magnitude, so that with the default :func:`priors` the logits ``β θ·φ`` reach
+            ``10⁴``–``10⁵``, far past ``exp``'s overflow at about ``709``: a learner that
+            exponentiates without subtracting the maximum (or normalises outside log space)
+            is caught.
 
     Returns:
         A strategy of float64 arrays.
     """
     _check_sizes(min_rows, max_rows)
     _check_sizes(min_dim, max_dim)
-    elems = (
-        st.floats(-10, 10, allow_nan=False, allow_infinity=False, allow_subnormal=False)
-        if elements is None
-        else elements
-    )
+    elems = _DEFAULT_FEATURES if elements is None else elements
     shapes = st.tuples(st.integers(min_rows, max_rows), st.integers(min_dim, max_dim))
     return shapes.flatmap(lambda s: hnp.arrays(np.float64, s, elements=elems))
 

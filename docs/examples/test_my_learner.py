@@ -13,11 +13,18 @@ from csmisspec_theory.strategies import choice_set_pairs, feature_matrices, prio
 
 
 def my_learner(features, chosen, thetas, beta=1.0):
-    """Your reward learner. Here: a hand-written Boltzmann posterior (replace with yours)."""
+    """Your reward learner. Here: a hand-written Boltzmann posterior (replace with yours).
+
+    Both normalisations stay in log space: the default strategies draw logits up to ~10^5,
+    where exp overflows and a likelihood can underflow to 0 under every θ.
+    """
     logits = beta * np.asarray(thetas) @ np.asarray(features).T  # (K, n)
-    logits -= logits.max(axis=1, keepdims=True)
-    lik = np.exp(logits[:, chosen]) / np.exp(logits).sum(axis=1)
-    return lik / lik.sum()
+    top = logits.max(axis=1, keepdims=True)
+    log_z = top[:, 0] + np.log(np.exp(logits - top).sum(axis=1))
+    log_lik = logits[:, chosen] - log_z  # log P(chosen | θ), finite
+    log_post = log_lik - log_lik.max()
+    post = np.exp(log_post)
+    return post / post.sum()
 
 
 # 1. Pairs of a requested class are *built from the definition*, so they check a classifier

@@ -4,7 +4,8 @@
 loop runs over states and actions outside and over parameters inside (``θ`` contiguous), and
 computes the same floating-point operations as the numpy reference (a maximum of the same
 values, then one addition), so the value tables are the same numbers and the shared rollout
-gives the same trajectories under SPEC §3's tie rule. The compiled code is cached on disk
+gives the same trajectories under SPEC §3's tie rule. Both stop early, exactly, once a value
+table repeats (the values are then stationary). The compiled code is cached on disk
 (``cache=True``), so a second process does not compile again.
 """
 
@@ -45,14 +46,24 @@ def _dp(
                     row[j] = max(row[j], src[j])  # a maximum of the same values: exact
         if k < horizon:
             nxt = entry[k]
+            same = True
             for s in range(n_states):
-                out, r, v = nxt[s], reward[s], value[s]
+                out, r, v, before = nxt[s], reward[s], value[s], prev[s]
                 if s == goal:
                     for j in range(m):
                         out[j] = r[j]
                 else:
                     for j in range(m):
                         out[j] = r[j] + v[j]
+                if same:
+                    for j in range(m):
+                        if out[j] != before[j]:
+                            same = False
+                            break
+            if same:  # stationary (exact, as in the numpy reference): copy the rest
+                for later in range(k + 1, horizon):
+                    entry[later, :, :] = nxt
+                return
 
 
 def numba_dp(

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from csmisspec_theory.errors import InvalidArgumentError
+from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.validation import as_int
 from csmisspec_theory.worlds.gridworld.lava import generate_lava
 from csmisspec_theory.worlds.gridworld.world import Gridworld
 
@@ -52,7 +53,9 @@ def seeded_gridworld(
     """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise InvalidArgumentError(f"seed must be a non-negative integer, got {seed!r}")
-    rows, cols = shape
+    if not isinstance(shape, tuple | list) or len(shape) != 2:
+        raise InvalidTypeError(f"shape must be a pair (H, W) of integers, got {shape!r}")
+    rows, cols = as_int(shape[0], "shape[0] (H)"), as_int(shape[1], "shape[1] (W)")
     lava = generate_lava(
         shape, rng=np.random.default_rng(int(seed)), clear=[(0, 0), (rows - 1, cols - 1)]
     )

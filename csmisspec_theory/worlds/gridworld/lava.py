@@ -8,13 +8,32 @@ from collections.abc import Iterable
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.validation import as_int
-from csmisspec_theory.worlds.gridworld.world import Cell, as_cell, validate_lava
+from csmisspec_theory.errors import (
+    InvalidArgumentError,
+    InvalidTypeError,
+    MissingFileError,
+    describe_os_error,
+)
+from csmisspec_theory.validation import (
+    MAX_MAGNITUDE,
+    as_int,
+    as_path,
+    as_sequence,
+    check_real,
+    check_rng,
+    check_size,
+)
+from csmisspec_theory.worlds.gridworld.world import MAX_CELLS, Cell, as_cell, validate_lava
 
 __all__ = ["generate_lava", "load_lava", "save_lava"]
 
 _TEXT_SUFFIXES = (".csv", ".txt")
+
+MIN_RADIUS = 1e-3
+"""The narrowest bump :func:`generate_lava` accepts, in cells."""
+
+MAX_BLOBS = 10_000
+"""The most bumps :func:`generate_lava` sums (each costs one pass over the grid)."""
 
 
 def generate_lava(
@@ -36,10 +55,11 @@ def generate_lava(
     ground; the cells in ``clear`` are set to 0 (for instance the start and the goal).
 
     Args:
-        shape: ``(H, W)``, both ``≥ 1``.
+        shape: ``(H, W)``, both ``≥ 1``, at most ``MAX_CELLS`` cells (a Gridworld's limit).
         rng: The source of randomness; the same generator state gives the same map.
-        n_blobs: Number of bumps, ``≥ 0`` (0 gives a lava-free map).
-        radius: ``(low, high)`` range of the bump radii in cells, ``0 < low ≤ high``.
+        n_blobs: Number of bumps, in ``0..MAX_BLOBS`` (0 gives a lava-free map).
+        radius: ``(low, high)`` range of the bump radii in cells,
+            ``MIN_RADIUS ≤ low ≤ high ≤ 1e100``.
         peak: ``(low, high)`` range of the bump heights, ``0 ≤ low ≤ high``.
         floor: Values below it become 0, in ``[0, 1)``.
         clear: Cells ``(row, col)`` to force lava-free.
@@ -58,30 +78,32 @@ def generate_lava(
         >>> lava.shape, float(lava[0, 0]), bool(((0 <= lava) & (lava <= 1)).all())
         ((4, 6), 0.0, True)
     """
-    if not isinstance(rng, np.random.Generator):
-        raise InvalidTypeError(
-            f"rng must be a numpy.random.Generator, got {type(rng).__name__}; "
-            "create one with numpy.random.default_rng(seed)"
-        )
+    check_rng(rng)
     if not isinstance(shape, tuple | list) or len(shape) != 2:
         raise InvalidTypeError(f"shape must be a pair (H, W) of integers, got {shape!r}")
     n_rows = as_int(shape[0], "shape[0] (H)")
     n_cols = as_int(shape[1], "shape[1] (W)")
     if n_rows < 1 or n_cols < 1:
         raise InvalidArgumentError(f"shape must have H >= 1 and W >= 1, got {(n_rows, n_cols)}")
-    blobs = as_int(n_blobs, "n_blobs")
-    if blobs < 0:
-        raise InvalidArgumentError(f"n_blobs must be >= 0, got {blobs}")
+    if n_rows * n_cols > MAX_CELLS:
+        raise InvalidArgumentError(
+            f"shape {(n_rows, n_cols)} has {n_rows * n_cols:,} cells, over the limit of "
+            f"{MAX_CELLS:,} of a Gridworld"
+        )
+    blobs = check_size(n_blobs, "n_blobs", low=0, limit=MAX_BLOBS)
     r_low, r_high = _range(radius, "radius")
-    if not 0.0 < r_low <= r_high:
-        raise InvalidArgumentError(f"radius must satisfy 0 < low <= high, got {radius!r}")
+    if not MIN_RADIUS <= r_low <= r_high:
+        raise InvalidArgumentError(
+            f"radius must satisfy {MIN_RADIUS:g} <= low <= high, got {radius!r} (a bump "
+            "narrower than that is a single cell's spike, and 2r² would underflow)"
+        )
     p_low, p_high = _range(peak, "peak")
     if not 0.0 <= p_low <= p_high:
         raise InvalidArgumentError(f"peak must satisfy 0 <= low <= high, got {peak!r}")
-    floor_f = float(floor)
-    if not 0.0 <= floor_f < 1.0:
+    floor_f = check_real(floor, "floor", low=0.0)
+    if not floor_f < 1.0:
         raise InvalidArgumentError(f"floor must be in [0, 1), got {floor!r}")
-    clear_cells = [as_cell(c, "clear cell", (n_rows, n_cols)) for c in clear]
+    clear_cells = [as_cell(c, "clear cell", (n_rows, n_cols)) for c in as_sequence(clear, "clear")]
 
     centres = rng.uniform(0.0, 1.0, size=(blobs, 2)) * np.array([n_rows, n_cols]) - 0.5
     radii = rng.uniform(r_low, r_high, size=blobs)
@@ -102,19 +124,13 @@ def _range(value: object, name: str) -> tuple[float, float]:
     """Validate a ``(low, high)`` pair of finite floats."""
     if not isinstance(value, tuple | list) or len(value) != 2:
         raise InvalidTypeError(f"{name} must be a (low, high) pair of numbers, got {value!r}")
-    try:
-        low, high = float(value[0]), float(value[1])
-    except (TypeError, ValueError):
-        raise InvalidTypeError(
-            f"{name} must be a (low, high) pair of numbers, got {value!r}"
-        ) from None
-    if not (np.isfinite(low) and np.isfinite(high)):
-        raise InvalidArgumentError(f"{name} must be finite, got {value!r}")
+    low = check_real(value[0], f"{name}[0] (low)", max_magnitude=MAX_MAGNITUDE)
+    high = check_real(value[1], f"{name}[1] (high)", max_magnitude=MAX_MAGNITUDE)
     return low, high
 
 
 def _suffix(path: str | os.PathLike[str]) -> str:
-    suffix = os.path.splitext(os.fspath(path))[1].lower()
+    suffix = as_path(path).suffix.lower()
     if suffix != ".npy" and suffix not in _TEXT_SUFFIXES:
         raise InvalidArgumentError(
             f"path must end in .npy, .csv or .txt, got {os.fspath(path)!r} (suffix {suffix!r})"
@@ -136,42 +152,56 @@ def load_lava(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
         A read-only ``(H, W)`` float64 array, validated as for :class:`Gridworld`.
 
     Raises:
-        FileNotFoundError: When the file does not exist.
-        InvalidArgumentError: For an unknown suffix, an unreadable or pickled ``.npy`` file, a
+        MissingFileError: When the file does not exist (also a ``FileNotFoundError``).
+        InvalidArgumentError: For an unknown suffix, a directory, an unreadable or pickled
+            ``.npy`` file, a text file that is not UTF-8 (a byte-order mark is accepted), a
             text line with a non-numeric value, ragged rows, an empty grid, or values that are
             not finite or outside ``[0, 1]``. The message names the file (and line).
-        InvalidTypeError: For a ``.npy`` array of a non-numeric dtype.
+        InvalidTypeError: For a path that is not a string or path-like, or a ``.npy`` array of
+            a non-numeric dtype.
     """
     suffix = _suffix(path)
+    if not os.path.exists(path):
+        raise MissingFileError(f"No such file or directory: {os.fspath(path)!r} (a lava file)")
+    if os.path.isdir(path):
+        raise InvalidArgumentError(f"{os.fspath(path)!r} is a directory, not a lava file")
     name = f"lava file {os.fspath(path)!r}"
     if suffix == ".npy":
         try:
             data = np.load(path, allow_pickle=False)
-        except FileNotFoundError:
-            raise
         except (ValueError, OSError, EOFError) as exc:
             raise InvalidArgumentError(f"{name} is not a readable .npy array: {exc}") from None
         return validate_lava(data, name)
     rows: list[list[float]] = []
-    with open(path, encoding="utf-8") as handle:
-        for lineno, line in enumerate(handle, start=1):
-            text = line.strip()
-            if not text or text.startswith("#"):
-                continue
-            tokens = text.replace(",", " ").split()
-            try:
-                values = [float(tok) for tok in tokens]
-            except ValueError:
-                bad = next(t for t in tokens if not _is_float(t))
-                raise InvalidArgumentError(
-                    f"{name}, line {lineno}: {bad!r} is not a number (expected values in [0, 1])"
-                ) from None
-            if rows and len(values) != len(rows[0]):
-                raise InvalidArgumentError(
-                    f"{name}, line {lineno}: {len(values)} values, but the first row has "
-                    f"{len(rows[0])}; every row must have the same length"
-                )
-            rows.append(values)
+    try:
+        with open(path, "rb") as handle:
+            text_all = handle.read().decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise InvalidArgumentError(
+            f"{name} is not UTF-8 text (byte {exc.start}); save it as UTF-8 or as .npy"
+        ) from None
+    except OSError as exc:
+        raise InvalidArgumentError(f"{name} cannot be read: {describe_os_error(exc)}") from None
+    if "\x00" in text_all:
+        raise InvalidArgumentError(f"{name} is a binary file, not a text grid")
+    for lineno, line in enumerate(text_all.splitlines(), start=1):
+        text = line.strip()
+        if not text or text.startswith("#"):
+            continue
+        tokens = text.replace(",", " ").split()
+        try:
+            values = [float(tok) for tok in tokens]
+        except ValueError:
+            bad = next(t for t in tokens if not _is_float(t))
+            raise InvalidArgumentError(
+                f"{name}, line {lineno}: {bad!r} is not a number (expected values in [0, 1])"
+            ) from None
+        if rows and len(values) != len(rows[0]):
+            raise InvalidArgumentError(
+                f"{name}, line {lineno}: {len(values)} values, but the first row has "
+                f"{len(rows[0])}; every row must have the same length"
+            )
+        rows.append(values)
     if not rows:
         raise InvalidArgumentError(f"{name} holds no grid rows")
     return validate_lava(np.array(rows, dtype=np.float64), name)

@@ -145,6 +145,12 @@ def _numpy_dp(
     ``k = 0 … horizon − 1``, ``entry[k][s'] = θ·φ(s') + (0 if s' is the goal else V_k(s'))``,
     and ``value`` holds ``V_horizon``. States are on the first axis, so every shifted slice of
     the backup is a contiguous block.
+
+    Early stop, exact: when ``entry[k]`` equals ``entry[k − 1]`` in every entry, the backup of
+    the one is the backup of the other, so ``V_{k+1} = V_k`` and every later table is the same
+    numbers; the remaining tables are filled by copying and ``value`` already holds
+    ``V_horizon``. The tables are those of the full recursion bit for bit (no ``-0.0`` arises:
+    rewards start from ``+0.0``), so the shared rollout and its tie rule see the same values.
     """
     horizon = entry.shape[0]
     entry[0] = reward
@@ -153,6 +159,9 @@ def _numpy_dp(
         if k < horizon:
             np.add(reward, value, out=entry[k])
             entry[k, goal] = reward[goal]
+            if np.array_equal(entry[k], entry[k - 1]):
+                entry[k + 1 :] = entry[k]  # stationary: V_j = V_k for every j > k
+                return
 
 
 DPBackend = Callable[[_Kernel, FloatArray, int, FloatArray, FloatArray], None]

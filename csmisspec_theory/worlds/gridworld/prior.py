@@ -6,14 +6,12 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.validation import as_int, is_real
+from csmisspec_theory.validation import MAX_MAGNITUDE, check_real, check_size, is_real
 
 __all__ = [
     "DEFAULT_K",
@@ -29,6 +27,10 @@ FloatArray = npt.NDArray[np.float64]
 DEFAULT_K = 72
 """Points of the paper's prior circle (SPEC §2.4); the one home of the number."""
 
+MAX_PRIOR_POINTS = 10**6
+"""The most points :func:`circle_prior` lays out: every evaluation plans for each point and
+keeps a ``K × n`` value matrix, so a million points is already hours of planning."""
+
 DEFAULT_W_GOAL = 2.0
 """The prior's fixed goal weight (paper, Section 4.1)."""
 
@@ -41,14 +43,16 @@ def circle_prior(k: int = DEFAULT_K, w_goal: float = DEFAULT_W_GOAL) -> Prior:
     uniform (paper, Section 4.1; SPEC §2.4).
 
     Args:
-        k: The number of grid points, ``≥ 1``.
+        k: The number of grid points, in ``1..MAX_PRIOR_POINTS``.
         w_goal: The fixed goal weight.
 
     Returns:
         The :class:`Prior`, ``.thetas`` of shape ``(k, 3)``.
 
     Raises:
-        InvalidArgumentError: If ``k < 1`` or ``w_goal`` is not finite.
+        InvalidTypeError: If ``k`` is not an integer or ``w_goal`` not a real number.
+        InvalidArgumentError: If ``k`` is outside ``1..MAX_PRIOR_POINTS`` or ``w_goal`` is not
+            finite.
 
     Notes:
         The paper writes "the circle where ``w_lava + w_alive = 1``"; a circle needs
@@ -61,18 +65,14 @@ def circle_prior(k: int = DEFAULT_K, w_goal: float = DEFAULT_W_GOAL) -> Prior:
     kk = _check_k(k)
     if not is_real(w_goal):
         raise InvalidTypeError(f"w_goal must be a real number, got {w_goal!r}")
-    if not math.isfinite(float(w_goal)):
-        raise InvalidArgumentError(f"w_goal must be finite, got {w_goal!r}")
+    check_real(w_goal, "w_goal", max_magnitude=MAX_MAGNITUDE)
     phi = 2.0 * np.pi * np.arange(kk) / kk
     thetas = np.stack([np.cos(phi), np.full(kk, float(w_goal)), np.sin(phi)], axis=1)
     return Prior(thetas)
 
 
 def _check_k(k: object) -> int:
-    kk = as_int(k, "k")
-    if kk < 1:
-        raise InvalidArgumentError(f"k must be at least 1, got {kk}")
-    return kk
+    return check_size(k, "k", limit=MAX_PRIOR_POINTS)
 
 
 def default_theta_star_index(k: int = DEFAULT_K) -> int:

@@ -11,6 +11,7 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import linear_rewards
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.validation import as_sequence
 from csmisspec_theory.worlds.gridworld.world import (
     ACTION_NAMES,
     Cell,
@@ -149,12 +150,14 @@ def rollout(world: Gridworld, actions: Iterable[int | str]) -> Trajectory:
 
     Args:
         world: The gridworld.
-        actions: Action indices ``0..7`` or names (``"N"``, ``"NE"``, …).
+        actions: A sequence of action indices ``0..7`` or names (``"N"``, ``"NE"``, …); a
+            single string is refused (``"SE"`` is one action name, not two actions).
 
     Returns:
         The :class:`Trajectory`.
 
     Raises:
+        InvalidTypeError: If ``actions`` is not a sequence (``None``, a string, a set).
         InvalidArgumentError: For an unknown action, actions after the goal is reached, more
             than ``horizon`` actions, or fewer than ``horizon`` without reaching the goal.
 
@@ -167,7 +170,7 @@ def rollout(world: Gridworld, actions: Iterable[int | str]) -> Trajectory:
     succ = w.successor_table()
     goal = w.state_index(w.goal)
     states = [w.state_index(w.start)]
-    acts = [action_index(a) for a in actions]
+    acts = [action_index(a) for a in as_sequence(actions, "actions")]
     for i, a in enumerate(acts):
         if states[-1] == goal and len(states) > 1:
             raise InvalidArgumentError(

@@ -9,12 +9,14 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.validation import as_int
+from csmisspec_theory.validation import MAX_MAGNITUDE, as_int, check_size, float_array
 
 __all__ = [
     "ACTIONS",
     "ACTION_NAMES",
     "FEATURE_NAMES",
+    "MAX_CELLS",
+    "MAX_HORIZON",
     "Cell",
     "Gridworld",
     "action_index",
@@ -61,6 +63,16 @@ def as_cell(value: object, name: str, shape: tuple[int, int]) -> Cell:
             f"(0 <= row < {n_rows}, 0 <= col < {n_cols}), got {(row, col)!r}"
         )
     return (row, col)
+
+
+MAX_CELLS = 40_000
+"""The most cells a :class:`Gridworld` may have (200 × 200). Its state graph (networkx, the one
+definition of the dynamics), successor table and DP tables grow with the cells: 200 × 200
+builds in about 3 s on one core, 500 × 500 in about 25 s."""
+
+MAX_HORIZON = 10**7
+"""The longest horizon a :class:`Gridworld` accepts. The DP stops early once its values are
+stationary, but a trajectory that never reaches the goal has ``horizon`` moves."""
 
 
 def validate_lava(lava: object, name: str = "lava") -> npt.NDArray[np.float64]:
@@ -127,7 +139,8 @@ class Gridworld:
 
     Args:
         lava: ``(H, W)`` array of lava intensities, finite and in ``[0, 1]``.
-        horizon: Maximum number of moves, an integer ``≥ 1``. Default 35 (the paper's).
+        horizon: Maximum number of moves, an integer in ``1..MAX_HORIZON``. Default 35 (the
+            paper's).
         start: Start cell ``(row, col)``. Default ``(0, 0)``, the upper-left corner.
         goal: Goal cell; default ``(H − 1, W − 1)``, the lower-right corner. Must differ
             from ``start``.
@@ -135,8 +148,9 @@ class Gridworld:
     Raises:
         InvalidTypeError: For a non-numeric lava array, a non-integer horizon, or a start or
             goal that is not a pair of integers.
-        InvalidArgumentError: For lava that is not 2-D, not finite or outside ``[0, 1]``, a
-            horizon below 1, a start or goal outside the grid, or ``start == goal``.
+        InvalidArgumentError: For lava that is not 2-D, not finite or outside ``[0, 1]``, more
+            than :data:`MAX_CELLS` cells, a horizon outside ``1..MAX_HORIZON``, a start or goal
+            outside the grid, or ``start == goal``.
 
     Examples:
         >>> import numpy as np
@@ -175,9 +189,15 @@ class Gridworld:
     ) -> None:
         lava_arr = validate_lava(lava)
         shape = (int(lava_arr.shape[0]), int(lava_arr.shape[1]))
+        if lava_arr.size > MAX_CELLS:
+            raise InvalidArgumentError(
+                f"the grid has {lava_arr.size:,} cells, over the limit of {MAX_CELLS:,} (the "
+                "state graph and every DP table grow with the cells); use a smaller grid"
+            )
         horizon_int = as_int(horizon, "horizon")
         if horizon_int < 1:
             raise InvalidArgumentError(f"horizon must be an integer >= 1, got {horizon_int}")
+        check_size(horizon_int, "horizon", limit=MAX_HORIZON)
         start_cell = as_cell(start, "start", shape)
         goal_cell = (shape[0] - 1, shape[1] - 1) if goal is None else as_cell(goal, "goal", shape)
         if start_cell == goal_cell:
@@ -367,15 +387,27 @@ def check_thetas(
         InvalidTypeError: For non-numeric parameters.
         InvalidArgumentError: For the wrong shape or non-finite values.
     """
-    try:
-        arr = np.asarray(theta, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise InvalidTypeError(f"{name} must be an array of real numbers, got {theta!r}") from None
     want = "(3,)" if single else "(M, 3)"
+    arr = _thetas_array(theta, name, 1 if single else 2, want)
     if (single and arr.shape != (3,)) or (not single and (arr.ndim != 2 or arr.shape[1] != 3)):
         raise InvalidArgumentError(
             f"{name} must have shape {want} (w_lava, w_goal, w_alive), got shape {arr.shape}"
         )
-    if not np.all(np.isfinite(arr)):
-        raise InvalidArgumentError(f"{name} must be finite; it holds NaN or infinite values")
+    if arr.size and float(np.max(np.abs(arr))) > MAX_MAGNITUDE:
+        raise InvalidArgumentError(
+            f"{name} holds a magnitude over {MAX_MAGNITUDE:g}: the DP sums θ·φ over the horizon "
+            "and would overflow; rescale the parameters (the optimal trajectory is invariant "
+            "to a positive scale)"
+        )
     return arr.reshape(-1, 3)
+
+
+def _thetas_array(theta: npt.ArrayLike, name: str, ndim: int, want: str) -> npt.NDArray[np.float64]:
+    try:
+        return float_array(theta, name, ndim)
+    except InvalidArgumentError as exc:
+        if "dimensional" not in str(exc):
+            raise
+        raise InvalidArgumentError(
+            f"{name} must have shape {want} (w_lava, w_goal, w_alive), got shape {np.shape(theta)}"
+        ) from None
