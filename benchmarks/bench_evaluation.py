@@ -7,12 +7,14 @@ C_H a random subset and C_R a random subset that contains the human's choice.
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.feedback import evaluate_pairs
+from csmisspec_theory.errors import MissingExtraError
+from csmisspec_theory.feedback import evaluate_masks, evaluate_pairs
 from csmisspec_theory.worlds.gridworld import (
     Trajectory,
     circle_prior,
@@ -54,8 +56,24 @@ def main() -> None:
         seconds = time.perf_counter() - start
         print(
             f"master of K = {k:5d} ({len(master):2d} trajectories): {len(pairs)} pairs in "
-            f"{seconds:.2f} s = {len(pairs) / seconds:,.0f} pairs/s"
+            f"{seconds:.2f} s = {len(pairs) / seconds:,.0f} pairs/s (evaluate_pairs, objects)"
         )
+        robot = np.array([r for r, _ in pairs])
+        human = np.array([h for _, h in pairs])
+        for backend in ("numpy", "numba"):
+            os.environ["CSMISSPEC_DP_BACKEND"] = backend
+            try:
+                evaluate_masks(world, master, robot[:100], human[:100], theta_star, prior)
+            except MissingExtraError:
+                continue
+            start = time.perf_counter()
+            evaluate_masks(world, master, robot, human, theta_star, prior, keep_probs=False)
+            seconds = time.perf_counter() - start
+            print(
+                f"    evaluate_masks (arrays, the pipeline), DP backend {backend}: "
+                f"{len(pairs) / seconds:,.0f} pairs/s"
+            )
+        os.environ.pop("CSMISSPEC_DP_BACKEND")
 
 
 if __name__ == "__main__":
