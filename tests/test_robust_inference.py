@@ -197,3 +197,24 @@ def test_availability_integral_equals_enumeration_at_twelve_elements(seed: int) 
         ll = availability_log_likelihoods(u, members[None, :], [i], p, 1.0)[0]
         assert not np.any(np.isnan(ll))
         np.testing.assert_allclose(np.exp(ll), enumerated(u, members, i, p, 1.0), atol=1e-10)
+
+
+def test_a_bias_generator_as_the_robots_distribution_over_sets() -> None:
+    """Independent availability as a generator (enumerated) is SPEC §6.4's integral robot."""
+    from csmisspec_theory.models.biases import IndependentAvailability, generator_robot
+    from csmisspec_theory.models.robust import AvailabilityRobot
+
+    rng = np.random.default_rng(7)
+    n, k = 6, 5
+    values = rng.normal(size=(k, n)) * 3
+    prior = Prior(rng.normal(size=(k, 2)))
+    p = np.array([0.9, 0.2, 1.0, 0.5, 0.7, 0.05])
+    members = np.ones((n, n), dtype=bool)
+    chosen = np.arange(n)
+    enumerated = generator_robot(IndependentAvailability(p), n, beta=1.0)
+    integral = AvailabilityRobot(p, beta=1.0)
+    np.testing.assert_allclose(
+        enumerated.beliefs(values, members, chosen, prior).probs,
+        integral.beliefs(values, members, chosen, prior).probs,
+        atol=1e-10,
+    )

@@ -27,6 +27,7 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.models.robust import CandidateSetsRobot
 from csmisspec_theory.validation import TIE_TOL, as_int, check_rng, float_array
 from csmisspec_theory.worlds.gridworld import Gridworld, Trajectory, planner_for, rollout
 
@@ -34,6 +35,7 @@ __all__ = [
     "FEATURES",
     "IndependentAvailability",
     "RandomOrderSatisficing",
+    "generator_robot",
     "goal_termination",
     "limited_attention",
     "myopia",
@@ -273,6 +275,37 @@ class IndependentAvailability:
         if bool((q == 0).any()):
             return -math.inf
         return float(np.log(q).sum())
+
+
+def generator_robot(
+    generator: RandomOrderSatisficing | IndependentAvailability, n: int, beta: float = 1.0
+) -> CandidateSetsRobot:
+    """The robust robot whose ``P(C)`` is a random bias generator's distribution (SPEC §6.4).
+
+    Every non-empty subset of the ``n`` master elements with positive probability under
+    ``generator.log_prob`` becomes a candidate set of a
+    :class:`~csmisspec_theory.models.robust.CandidateSetsRobot`, weighted by its probability
+    (an empty set yields no observation: it only rescales the likelihood, which the posterior
+    ignores). Exact enumeration, ``n ≤ 16``.
+
+    Raises:
+        InvalidArgumentError: For ``n`` outside ``1 … 16`` or a generator that gives every
+            non-empty subset probability 0.
+
+    Examples:
+        >>> robot = generator_robot(IndependentAvailability(np.array([1.0, 0.5])), 2)
+        >>> robot.sets.tolist(), np.round(robot.weights, 3).tolist()
+        ([[True, False], [True, True]], [1.0, 1.0])
+    """
+    if isinstance(n, bool) or not isinstance(n, int | np.integer) or not 1 <= n <= 16:
+        raise InvalidArgumentError(f"n must be an integer in 1..16, got {n!r}")
+    codes = np.arange(1, 2 ** int(n), dtype=np.int64)
+    masks = ((codes[:, None] >> np.arange(int(n))) & 1).astype(bool)
+    log_p = np.array([generator.log_prob(m) for m in masks])
+    keep = np.isfinite(log_p)
+    if not keep.any():
+        raise InvalidArgumentError("the generator gives every non-empty set probability 0")
+    return CandidateSetsRobot(masks[keep], np.exp(log_p[keep] - float(log_p[keep].max())), beta)
 
 
 def myopic_trajectories(world: Gridworld, prior: Prior, h: int) -> list[Trajectory]:

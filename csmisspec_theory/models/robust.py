@@ -375,7 +375,9 @@ class CandidateSetsRobot:
             )
         w = np.full(s.shape[0], 1.0) if self.weights is None else self.weights
         _log_weights(w, s.shape[0], "weights")
-        object.__setattr__(self, "sets", readonly(s.copy()))
+        sets = s.copy()
+        sets.setflags(write=False)
+        object.__setattr__(self, "sets", sets)
         object.__setattr__(self, "weights", readonly(float_array(w, "weights", 1).copy()))
         object.__setattr__(self, "beta", _finite_beta(self.beta, "CandidateSetsRobot"))
 
