@@ -5,6 +5,7 @@ The command line needs the ``cli`` extra (click and rich); without it, one line 
 
 from __future__ import annotations
 
+import os
 import signal
 import sys
 from types import FrameType
@@ -30,7 +31,20 @@ def main() -> None:
             "pip install 'csmisspec-theory[cli]'\n"
         )
         raise SystemExit(1) from None
-    cli_main()
+    try:
+        cli_main()
+    finally:
+        _flush_quietly()
+
+
+def _flush_quietly() -> None:
+    """Flush stdout; a reader that went away (``| head``) is not an error: exit 0 quietly."""
+    try:
+        sys.stdout.flush()
+    except BrokenPipeError:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # the interpreter's own final flush stays quiet
+        raise SystemExit(0) from None
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import math
+import os
 import sys
 import typing
 from collections.abc import Callable
@@ -42,23 +43,38 @@ def _user_errors(func: F) -> F:
     return wrapper  # type: ignore[return-value]
 
 
+def _console(**kwargs: Any) -> Any:
+    """A rich console whose closed pipe (``| head``) ends the command quietly with status 0.
+
+    Rich's own handler exits with status 1; a reader that stopped reading is not an error.
+    """
+    from rich.console import Console
+
+    class _Console(Console):
+        def on_broken_pipe(self) -> None:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+            raise SystemExit(0)
+
+    return _Console(**kwargs)
+
+
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="csmisspec")
 def main() -> None:
     """Choice-set misspecification in reward inference: classify, infer, reproduce, verify."""
 
 
-@main.command()
+@main.command(short_help="A 30-second tour: the supermarket example classified and inferred.")
 @_user_errors
 def demo() -> None:
     """Classify the paper's supermarket example and infer a reward from one choice."""
     import numpy as np
-    from rich.console import Console
     from rich.table import Table
 
     import csmisspec_theory as cs
 
-    console = Console()
+    console = _console()
     # Features: (tastiness, flashiness); the human values taste, not packaging.
     options = {"cheap, extra peanuts": (1.0, 0.0), "flashy, expensive": (0.3, 1.0)}
     v = {name: 1.0 * f[0] for name, f in options.items()}
@@ -138,7 +154,7 @@ def config_options(cls: type[Any]) -> Callable[[F], F]:
     return decorate
 
 
-@main.command()
+@main.command(short_help="Reproduce the paper's tables, figures and claims C1-C9.")
 @click.option(
     "--out",
     "out",
@@ -183,7 +199,7 @@ def reproduce(out: str, smoke: bool, **options: Any) -> None:
     click.echo(f"Open {Path(out) / 'summary.md'} first.")
 
 
-@main.command()
+@main.command(short_help="Run the machine-checked proofs and label their evidence.")
 @click.option(
     "--require-all", is_flag=True, help="Treat skipped checks (coqc or z3 missing) as failures."
 )
@@ -192,7 +208,6 @@ def verify(require_all: bool) -> None:
     """Run every machine-checked proof in proofs/; print each check with its evidence."""
     import importlib
 
-    from rich.console import Console
     from rich.table import Table
 
     from csmisspec_theory.errors import require
@@ -207,7 +222,7 @@ def verify(require_all: bool) -> None:
         "FAILED": "[red]FAILED[/red]",
         "SKIPPED": "[yellow]skipped[/yellow]",
     }
-    console = Console()
+    console = _console()
     modules = Table(title="Machine-checked results (proofs/)")
     for col in ("module", "result", "method", "status"):
         modules.add_column(col)
@@ -249,6 +264,7 @@ _EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"
 @main.command(
     context_settings={"ignore_unknown_options": True, "allow_interspersed_args": False},
     add_help_option=False,
+    short_help="Run a script of experiments/ (without NAME: list them).",
 )
 @click.argument("name", required=False)
 @click.argument("args", nargs=-1, type=click.UNPROCESSED)
@@ -284,6 +300,8 @@ def _register_sweeps() -> None:
     """Add ``sweep`` and ``sweep-report`` (their module imports dask only when a sweep runs)."""
     from csmisspec_theory.sweeps.cli import sweep, sweep_report_command
 
+    sweep.short_help = "Run or resume a sweep (TOML config) on dask.distributed."
+    sweep_report_command.short_help = "Tables and box plots of a sweep's results."
     main.add_command(sweep)
     main.add_command(sweep_report_command)
 

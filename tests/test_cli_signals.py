@@ -44,3 +44,36 @@ def test_piped_progress_names_each_stage(tmp_path: Path) -> None:
         "master sets", "paper run", "large run", "goal bias", "exact enumeration",
         "tables and claims",
     ]  # fmt: skip
+
+
+def test_a_closed_pipe_ends_quietly_with_status_0() -> None:
+    cmd = (
+        f"{sys.executable} -m csmisspec_theory demo | head -1 > /dev/null; exit ${{PIPESTATUS[0]}}"
+    )
+    proc = subprocess.run(["bash", "-c", cmd], capture_output=True, text=True, env=ENV)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == ""
+
+
+def test_an_unwritable_output_folder_is_named_as_given(tmp_path: Path) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder", encoding="utf-8")
+    out = blocker / "results"  # its parent is a file: the folder cannot be made
+    proc = _start(out, "--smoke", "--no-figures")
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 1
+    assert err.count("\n") == 1
+    assert str(out) in err
+    assert "partial" not in err
+
+
+def test_the_command_list_shows_whole_help_lines() -> None:
+    proc = subprocess.run([sys.executable, "-m", "csmisspec_theory", "--help"], capture_output=True,
+                          text=True, env=ENV, check=True)  # fmt: skip
+    commands = proc.stdout.split("Commands:")[1]
+    assert "..." not in commands
+    assert {"demo", "experiment", "reproduce", "sweep", "sweep-report", "verify"} <= {
+        line.split()[0]
+        for line in commands.splitlines()
+        if line.startswith("  ") and line[2] != " "
+    }

@@ -174,8 +174,14 @@ def _progress(show: bool | Callable[[str], None]) -> Iterator[Any]:
 @contextmanager
 def _staging(out: Path) -> Iterator[Path]:
     """A temporary folder beside ``out`` whose files are moved into ``out`` on success only."""
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
+    except OSError as exc:  # name the user's folder, not the staging folder
+        raise OSError(
+            exc.errno, f"cannot write the output folder ({exc.strerror})", str(out)
+        ) from None
+
     try:
         yield tmp
         out.mkdir(parents=True, exist_ok=True)
