@@ -1,15 +1,17 @@
 """Hypothesis strategies for property-testing reward learners under choice-set misspecification.
 
 Import them in your own tests (this module needs ``hypothesis``, from the ``strategies``
-extra: ``pip install 'csmisspec-theory[strategies]'``)::
+extra: ``pip install 'csmisspec-theory[strategies]'``):
 
-    from hypothesis import given
-    from csmisspec_theory import classify
-    from csmisspec_theory.strategies import choice_set_pairs
+```python
+from hypothesis import given
+from csmisspec_theory import classify
+from csmisspec_theory.strategies import choice_set_pairs
 
-    @given(choice_set_pairs("B3"))
-    def test_my_learner(pair):
-        assert str(classify(pair.robot, pair.human, pair.reward).code) == "B3"
+@given(choice_set_pairs("B3"))
+def test_my_learner(pair):
+    assert str(classify(pair.robot, pair.human, pair.reward).code) == "B3"
+```
 
 Every strategy follows hypothesis's API style: plural names, keyword-only options, strategies as
 arguments where a value would be too rigid, and ``hypothesis.errors.InvalidArgument`` for
