@@ -234,8 +234,15 @@ def evaluate(
     t = check_tol(tol)
     infer_r = robot_model
     infer_h = infer_r if reference_model is None else reference_model
-    choice = np.asarray(human_model.choose(problem.true_values, r, h), dtype=np.intp)
-    cls = classify_masks(problem.true_values, r, h, tol=t, human_choice=choice)
+    classify_own = getattr(human_model, "classification", None)
+    if callable(classify_own) and getattr(human_model, "tol", None) == t:
+        # The human's choice is the optimal one at this tolerance: one classification gives
+        # both (the same function, so the same numbers), instead of choosing, then classifying.
+        cls = classify_own(problem.true_values, r, h)
+    else:
+        choice = np.asarray(human_model.choose(problem.true_values, r, h), dtype=np.intp)
+        cls = classify_masks(problem.true_values, r, h, tol=t, human_choice=choice)
+    choice = cls.human_choice
     bad = np.flatnonzero(cls.where(MisspecificationClass.DETECTABLE))
     if bad.size:
         raise UndefinedMeasureError(

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.core.masks import classify_masks
+from csmisspec_theory.core.masks import MaskClassification, classify_masks
 from csmisspec_theory.errors import InvalidArgumentError
 from csmisspec_theory.validation import TIE_TOL, check_tol
 
@@ -54,6 +54,16 @@ class OptimalHuman:
     def choose(self, values: FloatArray, robot: BoolArray, human: BoolArray) -> IntArray:
         """The optimal choice of each tuple (:func:`optimal_human_choices`)."""
         return optimal_human_choices(values, robot, human, tol=self.tol)
+
+    def classification(
+        self, values: FloatArray, robot: BoolArray, human: BoolArray
+    ) -> MaskClassification:
+        """The tuples' classification with this human's choices (one pass instead of two).
+
+        The pipeline uses it when the classification's tolerance is this human's: the choice
+        and the class come from the same :func:`~csmisspec_theory.core.masks.classify_masks`.
+        """
+        return classify_masks(values, robot, human, tol=self.tol)
 
 
 @dataclass(frozen=True)
