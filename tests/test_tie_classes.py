@@ -83,3 +83,30 @@ def test_swaps_share_the_choice_and_symmetric_mixtures_are_exactly_zero(
         table = dict(zip(pairs, regret[members].tolist(), strict=True))
         mixture = cs.SymmetricDistribution(pairs)
         assert mixture.expectation(lambda x, y, t=table: t[(tuple(x), tuple(y))]) == 0.0
+
+
+@given(
+    st.lists(st.sampled_from([0.0, 1e-10, 5e-10, 1.0, 2.0, 2.0 + 5e-10, -3.0]), min_size=1,
+             max_size=6),
+    st.sampled_from([0.0, 1e-9, 0.6]),
+    st.data(),
+)  # fmt: skip
+def test_batched_classification_equals_the_object_classifier(
+    values: list[float], tol: float, data: st.DataObject
+) -> None:
+    """Near-tied or well separated values alike (the batched code has a fast path for the
+    latter): every row of classify_masks is classify's answer."""
+    n = len(values)
+    rows = data.draw(st.lists(st.tuples(st.lists(st.booleans(), min_size=n, max_size=n),
+                                        st.lists(st.booleans(), min_size=n, max_size=n)),
+                              min_size=1, max_size=5))  # fmt: skip
+    rows = [(r, h) for r, h in rows if any(r) and any(h)]
+    if not rows:
+        return
+    robot = np.array([r for r, _ in rows])
+    human = np.array([h for _, h in rows])
+    batch = classify_masks(values, robot, human, tol=tol)
+    reward = dict(enumerate(values))
+    for p, (r, h) in enumerate(rows):
+        one = cs.classify(np.flatnonzero(r).tolist(), np.flatnonzero(h).tolist(), reward, tol=tol)
+        assert batch.classification(p, list(range(n))) == one

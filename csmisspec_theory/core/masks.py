@@ -112,6 +112,13 @@ def _mask_tie_classes(
     vs = v[order]
     us = union[:, order]
     n = v.size
+    if n < 2 or bool(np.all(vs[:-1] - vs[1:] > tol)):
+        # No two master values within tol: every member of a union is its own class, so a
+        # member's class is its rank in the union (the general rule below gives the same).
+        ranked = np.maximum(np.cumsum(us, axis=1) - 1, 0)
+        fast = np.empty_like(ranked)
+        fast[:, order] = ranked
+        return fast
     idx = np.where(us, np.arange(n), -1)
     last = np.maximum.accumulate(idx, axis=1)  # last member at or before each position
     prev = np.concatenate([np.full((us.shape[0], 1), -1), last[:, :-1]], axis=1)
