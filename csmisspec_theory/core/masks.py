@@ -116,7 +116,7 @@ def _mask_tie_classes(
         # No two master values within tol: every member of a union is its own class, so a
         # member's class is its rank in the union (the general rule below gives the same).
         ranked = np.maximum(np.cumsum(us, axis=1) - 1, 0)
-        fast = np.empty_like(ranked)
+        fast: IntArray = np.empty_like(ranked)
         fast[:, order] = ranked
         return fast
     idx = np.where(us, np.arange(n), -1)
