@@ -42,8 +42,23 @@ def claims_json(claims: Sequence[Claim]) -> str:
     return json.dumps(json_safe(records), indent=2, sort_keys=True, allow_nan=False) + "\n"
 
 
+def _rounded(x: Any) -> Any:
+    """Floats to 6 significant digits, for reading (``claims.json`` keeps the exact values)."""
+    if isinstance(x, dict):
+        return {k: _rounded(v) for k, v in x.items()}
+    if isinstance(x, list | tuple):
+        return [_rounded(v) for v in x]
+    if isinstance(x, float | np.floating) and math.isfinite(x):
+        return float(f"{float(x):.6g}")
+    return x
+
+
 def claims_markdown(claims: Sequence[Claim]) -> str:
-    """``claims.md``: a status table of every claim, then each claim's statistic and value."""
+    """``claims.md``: a status table of every claim, then each claim's statistic and value.
+
+    The values are shown to 6 significant digits (an exact 0.0 stays 0.0); ``claims.json``
+    holds them exactly.
+    """
     lines = [
         "# Claims C1–C9: status\n",
         "| id | claim | kind | holds | n |",
@@ -61,7 +76,9 @@ def claims_markdown(claims: Sequence[Claim]) -> str:
         lines.append(f"*Statistic:* {c.statistic}.\n")
         why = "" if c.holds else f" ({c.why})"
         lines.append(f"*Holds:* {format_value(c.holds)}{why}.\n")
-        lines.append("```json\n" + json.dumps(json_safe(c.value), indent=2) + "\n```\n")
+        shown = json.dumps(json_safe(_rounded(c.value)), indent=2)
+        lines.append("*Value* (6 significant digits; exact in `claims.json`):\n")
+        lines.append("```json\n" + shown + "\n```\n")
         if c.parts is not None:
             parts = "; ".join(f"{k}: {format_value(v)}" for k, v in c.parts.items())
             lines.append(f"*Parts:* {parts}\n")

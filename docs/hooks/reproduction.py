@@ -83,6 +83,23 @@ _NOTICE = """!!! warning "Not generated in this build"
 """
 
 
+CAPTIONS = {
+    "fig_worlds.png": "The four randomised-experiment worlds and the goal-bias world, lava in red, "
+    "with the size of each master set (the paper's Fig. 2, our seeded maps).",
+    "fig_entropy_box.png": "Entropy change ΔH per class, paper run and large run; whiskers span "
+    "the range, blue line the median (the paper's Fig. 4).",
+    "fig_regret_box.png": "Regret per class, paper run and large run; whiskers at 1.5 IQR, "
+    "outliers omitted, green line the mean (the paper's Fig. 5).",
+    "fig_b2_b3_examples.png": "The B3 tuple of largest regret and its B2 counterpart "
+    "⟨C_R3 ∪ C_H, C_H⟩: the human's set and choice, and the three beliefs over the θ circle "
+    "(the paper's Figs. 3, 6–8).",
+    "fig_goal_bias.png": "Goal bias in the fifth world: C_H (goal-ending trajectories), C_R (the "
+    "master set; the robot-only trajectory in blue), the feedback and both beliefs (the paper's "
+    "Figs. 9–10).",
+}
+"""What each figure of the reproduction shows (its caption on the Reproduction page)."""
+
+
 def _write_figures_index(out: Path) -> None:
     """List every ``fig_*.png`` as a figure, unless the reproduction wrote ``figures.md``."""
     index = out / "figures.md"
@@ -95,10 +112,11 @@ def _write_figures_index(out: Path) -> None:
         lines.append("*No figures were generated in this build.*")
     for fig in figures:
         title = fig.stem.removeprefix("fig_").replace("_", " ")
+        caption = CAPTIONS.get(fig.name, title.capitalize() + ".")
         lines += [
             "<figure markdown>",
             f"  ![{title}](generated/{fig.name})",
-            f"  <figcaption>{title} (<code>{fig.name}</code>)</figcaption>",
+            f"  <figcaption>{caption}</figcaption>",
             "</figure>",
             "",
         ]
