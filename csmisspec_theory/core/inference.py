@@ -50,11 +50,14 @@ from csmisspec_theory.validation import (
 __all__ = [
     "ARGMAX_TOL",
     "Observation",
+    "boltzmann_log_likelihoods",
+    "normalise_log_likelihoods",
     "posterior",
     "posterior_batch",
     "posterior_sequence",
     "posterior_values",
     "posterior_values_batch",
+    "scaled_values",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -220,10 +223,10 @@ def posterior_sequence(
             lik = lik * _argmax_lik_chunk(o.values, m, c)
         probs = _argmax_posterior(lik, prior.weights, 0)
     else:
-        loglik = _loglik_chunk(_scaled(obs[0].values, b), ones[0], picks[0])
+        loglik = boltzmann_log_likelihoods(scaled_values(obs[0].values, b), ones[0], picks[0])
         for o, m, c in zip(obs[1:], ones[1:], picks[1:], strict=True):
-            loglik = loglik + _loglik_chunk(_scaled(o.values, b), m, c)
-        probs = _boltzmann_posterior(loglik, prior.weights)
+            loglik = loglik + boltzmann_log_likelihoods(scaled_values(o.values, b), m, c)
+        probs = normalise_log_likelihoods(loglik, prior.weights)
     return BeliefBatch(readonly(probs), prior.thetas)[0]
 
 
@@ -328,7 +331,7 @@ def posterior_values_batch(
     if b == 0.0:
         probs = np.broadcast_to(prior.weights, (P, K)).copy()
         return BeliefBatch(readonly(probs), prior.thetas)
-    x = rewards if math.isinf(b) else _scaled(rewards, b)
+    x = rewards if math.isinf(b) else scaled_values(rewards, b)
     chunk = max(1, _CHUNK_BYTES // (8 * K * max(n, 1)))
     out = np.empty((P, K), dtype=np.float64)
     for lo in range(0, P, chunk):
@@ -337,7 +340,9 @@ def posterior_values_batch(
             lik = _argmax_lik_chunk(x, m[lo:hi], c[lo:hi])
             out[lo:hi] = _argmax_posterior(lik, prior.weights, lo)
         else:
-            out[lo:hi] = _boltzmann_posterior(_loglik_chunk(x, m[lo:hi], c[lo:hi]), prior.weights)
+            out[lo:hi] = normalise_log_likelihoods(
+                boltzmann_log_likelihoods(x, m[lo:hi], c[lo:hi]), prior.weights
+            )
     return BeliefBatch(readonly(out), prior.thetas)
 
 
@@ -373,8 +378,12 @@ def _check_cases(
     return m, c
 
 
-def _scaled(rewards: FloatArray, beta: float) -> FloatArray:
-    """``β · U``, refusing a product beyond the float range."""
+def scaled_values(rewards: FloatArray, beta: float) -> FloatArray:
+    """``β · U`` of a value matrix, refusing a product beyond the float range.
+
+    Raises:
+        InvalidArgumentError: When ``β · U`` overflows float64.
+    """
     try:
         with np.errstate(over="raise", invalid="raise", under="ignore"):
             x = beta * rewards  # (K, n); underflow to 0 (tiny beta) is harmless
@@ -389,8 +398,13 @@ def _scaled(rewards: FloatArray, beta: float) -> FloatArray:
     return x
 
 
-def _loglik_chunk(x: FloatArray, members: BoolArray, chosen: IntArray) -> FloatArray:
-    """Log-likelihoods ``log P(c_p | θ_k, C_p)``, ``(p, K)``, from ``x = β·U`` (log-sum-exp)."""
+def boltzmann_log_likelihoods(x: FloatArray, members: BoolArray, chosen: IntArray) -> FloatArray:
+    """Log-likelihoods ``log P(c_p | θ_k, C_p)``, ``(P, K)``, from ``x = β·U`` (log-sum-exp).
+
+    The paper's Eq. 1 for cases given as membership masks ``(P, n)`` and chosen columns
+    ``(P,)``, in the fixed summation order of every posterior of the package (a robot model
+    built on it gives the same bits).
+    """
     masked = np.where(members[:, None, :], x[None, :, :], -np.inf)  # (p, K, n)
     top = masked.max(axis=2)  # (p, K), finite: every set is non-empty
     with np.errstate(under="ignore"):
@@ -401,8 +415,8 @@ def _loglik_chunk(x: FloatArray, members: BoolArray, chosen: IntArray) -> FloatA
     return loglik
 
 
-def _boltzmann_posterior(loglik: FloatArray, weights: FloatArray) -> FloatArray:
-    """Normalise ``exp(loglik) · p_k`` per row, in log space."""
+def normalise_log_likelihoods(loglik: FloatArray, weights: FloatArray) -> FloatArray:
+    """Posterior rows ``B_k ∝ p_k exp(loglik_k)`` of log-likelihoods ``(P, K)``, in log space."""
     with np.errstate(under="ignore"):
         with np.errstate(divide="ignore"):
             logw = np.where(weights > 0, np.log(np.where(weights > 0, weights, 1.0)), -np.inf)

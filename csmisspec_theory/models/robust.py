@@ -55,7 +55,12 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.core.beliefs import BeliefBatch, Prior, row_sum
+from csmisspec_theory.core.beliefs import BeliefBatch, Prior
+from csmisspec_theory.core.inference import (
+    boltzmann_log_likelihoods,
+    normalise_log_likelihoods,
+    scaled_values,
+)
 from csmisspec_theory.errors import (
     ImpossibleObservationError,
     InvalidArgumentError,
@@ -91,15 +96,6 @@ def _finite_beta(beta: object, who: str) -> float:
     return b
 
 
-def _scaled(values: FloatArray, beta: float) -> FloatArray:
-    """``β · U``, refusing a product beyond the float range."""
-    with np.errstate(over="ignore", invalid="ignore", under="ignore"):
-        x: FloatArray = beta * values
-    if not np.all(np.isfinite(x)):
-        raise InvalidArgumentError(f"beta * values overflows float64 (beta={beta}); rescale them")
-    return x
-
-
 def _cases(members: npt.ArrayLike, chosen: npt.ArrayLike, n: int) -> tuple[BoolArray, IntArray]:
     """Validate ``(P, n)`` masks and ``(P,)`` chosen master indices inside them."""
     m = np.asarray(members)
@@ -115,31 +111,6 @@ def _cases(members: npt.ArrayLike, chosen: npt.ArrayLike, n: int) -> tuple[BoolA
         bad = int(np.flatnonzero(~m[np.arange(c.size), c])[0])
         raise InvalidArgumentError(f"chosen[{bad}] = {c[bad]} is not a member of set {bad}")
     return m, c
-
-
-def _boltzmann_loglik(x: FloatArray, members: BoolArray, chosen: IntArray) -> FloatArray:
-    """``log P(c_p | θ_k, C_p)`` ``(P, K)`` from ``x = β·U`` (log-sum-exp).
-
-    The arithmetic of the paper's kernel (``posterior_values_batch``), so a lone candidate gives
-    its bits (checked by the tests).
-    """
-    masked = np.where(members[:, None, :], x[None, :, :], -np.inf)  # (P, K, n)
-    top = masked.max(axis=2)
-    with np.errstate(under="ignore"):
-        total = row_sum(np.exp(masked - top[:, :, None]))
-        loglik: FloatArray = x[:, chosen].T - top - np.log(total)
-    return loglik
-
-
-def _normalise(loglik: FloatArray, weights: FloatArray) -> FloatArray:
-    """``B_k ∝ p_k exp(loglik_k)`` per row in log space (the paper kernel's arithmetic)."""
-    with np.errstate(under="ignore"):
-        with np.errstate(divide="ignore"):
-            logw = np.where(weights > 0, np.log(np.where(weights > 0, weights, 1.0)), -np.inf)
-        lp = loglik + logw[None, :]
-        unnorm = np.exp(lp - lp.max(axis=1, keepdims=True))
-        probs: FloatArray = unnorm / row_sum(unnorm)[:, None]
-    return probs
 
 
 def _values_for(values: npt.ArrayLike, prior: Prior) -> FloatArray:
@@ -218,13 +189,13 @@ def candidate_log_likelihoods(
     c = c.astype(np.intp)
     if np.any((c < 0) | (c >= n)):
         raise InvalidArgumentError(f"chosen indices must lie in 0..{n - 1}, got {c.tolist()}")
-    x = _scaled(u, _finite_beta(beta, "candidate_log_likelihoods"))
+    x = scaled_values(u, _finite_beta(beta, "candidate_log_likelihoods"))
     parts = []
     for m in range(s.shape[0]):
         inside = s[m, c]  # (P,)
         masks = np.repeat(s[m][None, :], c.size, axis=0)
         masks[~inside] = True  # placeholder set for cases outside: their term is -inf below
-        ll = _boltzmann_loglik(x, masks, c)
+        ll = boltzmann_log_likelihoods(x, masks, c)
         ll[~inside] = -np.inf
         parts.append(ll + logw[m])
     return _logsumexp_rows(np.stack(parts))
@@ -279,7 +250,7 @@ def availability_log_likelihoods(
     u = float_array(values, "values", 2)
     n = u.shape[1]
     m, c = _cases(members, chosen, n)
-    x = _scaled(u, _finite_beta(beta, "independent availability"))
+    x = scaled_values(u, _finite_beta(beta, "independent availability"))
     pa = _availability(p, n)
     rows = np.arange(c.size)
     one_hot = np.zeros_like(m)
@@ -288,7 +259,7 @@ def availability_log_likelihoods(
     uncertain = m & (pa[None, :] > 0.0) & (pa[None, :] < 1.0) & ~one_hot
     with np.errstate(divide="ignore"):
         log_pi = np.log(pa[c])  # (P,)
-    base = _boltzmann_loglik(x, certain, c)  # log(w_i / Σ_certain w) = log(1 / A), (P, K)
+    base = boltzmann_log_likelihoods(x, certain, c)  # log(w_i / Σ_certain w) = log(1 / A), (P, K)
     out = base + log_pi[:, None]
     for r in np.flatnonzero(uncertain.any(axis=1)):
         out[r] += _log_tail_integral(x, certain[r], uncertain[r], pa)
@@ -335,7 +306,7 @@ def robust_posterior(loglik: npt.ArrayLike, prior: Prior) -> BeliefBatch:
             f"case {bad}: the observation has zero likelihood under every parameter with prior "
             "mass (the chosen element is in no candidate set with weight)"
         )
-    return BeliefBatch(readonly(_normalise(ll, prior.weights)), prior.thetas)
+    return BeliefBatch(readonly(normalise_log_likelihoods(ll, prior.weights)), prior.thetas)
 
 
 @dataclass(frozen=True, eq=False)
