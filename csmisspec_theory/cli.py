@@ -18,29 +18,11 @@ from typing import Any, TypeVar
 
 import click
 
-from csmisspec_theory.errors import CsMisspecError, describe_os_error
 from csmisspec_theory.reproduction.config import ReproductionConfig
+from csmisspec_theory.reproduction.scripts import click_user_errors
 from csmisspec_theory.version import __version__
 
 F = TypeVar("F", bound=Callable[..., Any])
-
-
-def _user_errors(func: F) -> F:
-    """Turn the package's own errors (user mistakes) into one-line click errors."""
-
-    @functools.wraps(func)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        try:
-            return func(*args, **kwargs)
-        except CsMisspecError as exc:
-            raise click.ClickException(str(exc)) from None
-        except BrokenPipeError:  # the reader went away (e.g. `| head`): nothing to report
-            sys.stderr.close()
-            raise SystemExit(0) from None
-        except OSError as exc:
-            raise click.ClickException(describe_os_error(exc)) from None
-
-    return wrapper  # type: ignore[return-value]
 
 
 def _console(**kwargs: Any) -> Any:
@@ -66,7 +48,7 @@ def main() -> None:
 
 
 @main.command(short_help="A 30-second tour: the supermarket example classified and inferred.")
-@_user_errors
+@click_user_errors
 def demo() -> None:
     """Classify the paper's supermarket example and infer a reward from one choice."""
     import numpy as np
@@ -169,7 +151,7 @@ def config_options(cls: type[Any]) -> Callable[[F], F]:
     is_flag=True,
     help="A seconds-long preset (K = 24, 40 samples, n = 6); options given explicitly still apply.",
 )
-@_user_errors
+@click_user_errors
 def reproduce(out: str, smoke: bool, **options: Any) -> None:
     """Reproduce every table, figure and claim of the paper into the --out folder.
 
@@ -203,7 +185,7 @@ def reproduce(out: str, smoke: bool, **options: Any) -> None:
 @click.option(
     "--require-all", is_flag=True, help="Treat skipped checks (coqc or z3 missing) as failures."
 )
-@_user_errors
+@click_user_errors
 def verify(require_all: bool) -> None:
     """Run every machine-checked proof in proofs/; print each check with its evidence."""
     import importlib
@@ -268,7 +250,7 @@ _EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"
 )
 @click.argument("name", required=False)
 @click.argument("args", nargs=-1, type=click.UNPROCESSED)
-@_user_errors
+@click_user_errors
 def experiment(name: str | None, args: tuple[str, ...]) -> None:
     """Run a script of experiments/ with its own options (from a source checkout).
 

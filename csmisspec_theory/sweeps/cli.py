@@ -1,43 +1,24 @@
 """The ``csmisspec sweep`` and ``csmisspec sweep-report`` commands.
 
-Registered on the main group by ``csmisspec_theory.cli`` (``main.add_command(sweep)``). Every user
-mistake (a bad config field, a folder holding another sweep, an unreachable scheduler, a missing
-extra) prints one line ``Error: …`` and exits with status 1; no traceback.
+Registered on the main group by ``csmisspec_theory.cli``. Both use the package's one handler of
+user mistakes (:func:`~csmisspec_theory.reproduction.scripts.click_user_errors`): a bad config
+field, a folder holding another sweep, an unreachable scheduler or a
+missing extra prints one line ``Error: …`` and exits with status 1; no traceback.
 """
 
 from __future__ import annotations
 
-import functools
-import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar, cast
 
 import click
 
-from csmisspec_theory.errors import CsMisspecError, describe_os_error
+from csmisspec_theory.reproduction.scripts import click_user_errors
 
 __all__ = ["sweep", "sweep_report_command"]
 
 F = TypeVar("F", bound=Callable[..., Any])
-
-
-def _user_errors(func: F) -> F:
-    """The package's own errors and OS errors as one-line click errors (as ``cli.py`` does)."""
-
-    @functools.wraps(func)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        try:
-            return func(*args, **kwargs)
-        except CsMisspecError as exc:
-            raise click.ClickException(str(exc)) from None
-        except BrokenPipeError:
-            sys.stderr.close()
-            raise SystemExit(0) from None
-        except OSError as exc:
-            raise click.ClickException(describe_os_error(exc)) from None
-
-    return wrapper  # type: ignore[return-value]
 
 
 @click.command("sweep")
@@ -57,7 +38,7 @@ def _user_errors(func: F) -> F:
     help="a bar on a terminal, else a line every --report-every seconds",
 )
 @click.option("--report-every", type=click.FloatRange(min=0), default=10.0, show_default=True)
-@_user_errors
+@click_user_errors
 def sweep(
     config: Path,
     scheduler: str | None,
@@ -91,7 +72,7 @@ def sweep(
 @click.option("--out", type=click.Path(file_okay=False, path_type=Path),
               help="where to write the report (FOLDER/report)")  # fmt: skip
 @click.option("--figures/--no-figures", default=True, show_default=True)
-@_user_errors
+@click_user_errors
 def sweep_report_command(folder: Path, out: Path | None, figures: bool) -> None:
     """Summary tables (CSV, Markdown) and box plots per class and factor of a sweep's FOLDER."""
     from csmisspec_theory.sweeps.report import sweep_report
