@@ -30,9 +30,12 @@ from pathlib import Path
 import numpy as np
 
 import csmisspec_theory as cs
-from csmisspec_theory.core.pipeline import ChoiceProblem, evaluate
-from csmisspec_theory.feedback.demonstration import EVALUATION_TOL, demonstration_problem
-from csmisspec_theory.models import BoltzmannRobot, OptimalHuman
+from csmisspec_theory.core.pipeline import ChoiceProblem
+from csmisspec_theory.feedback.demonstration import (
+    EVALUATION_TOL,
+    demonstration_problem,
+    evaluate_paper_setting,
+)
 from csmisspec_theory.models.biases import (
     IndependentAvailability,
     RandomOrderSatisficing,
@@ -142,9 +145,7 @@ def summarise(config: Config) -> list[dict[str, float | str]]:
         ok = codes != "DETECTABLE"
         dh = rg = np.zeros(0)
         if ok.any():
-            batch = evaluate(problem, r[ok], h[ok], human_model=OptimalHuman(EVALUATION_TOL),
-                             robot_model=BoltzmannRobot(config.beta), tol=EVALUATION_TOL,
-                             keep_probs=False)  # fmt: skip
+            batch = evaluate_paper_setting(problem, r[ok], h[ok], config.beta, keep_probs=False)
             dh, rg = batch.entropy_change, batch.regret
         slot = pooled.setdefault(bias, {"codes": [], "dh": [], "rg": []})
         slot["codes"].append(codes)

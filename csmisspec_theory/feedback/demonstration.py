@@ -44,6 +44,7 @@ __all__ = [
     "evaluate_masks",
     "evaluate_pair",
     "evaluate_pairs",
+    "evaluate_paper_setting",
 ]
 
 FloatArray = npt.NDArray[np.float64]
@@ -181,7 +182,7 @@ def evaluate_pairs(
         robot[p, robot_rows[p]] = True
         human[p, human_rows[p]] = True
     problem = demonstration_problem(w, items, pr, t_star, chunk_size=chunk_size)
-    return _evaluate(problem, robot, human, beta, keep_probs=True).objects(items)
+    return evaluate_paper_setting(problem, robot, human, beta, keep_probs=True).objects(items)
 
 
 def _master_items(master: Sequence[Trajectory]) -> list[Trajectory]:
@@ -256,7 +257,7 @@ def evaluate_masks(
             f"robot and human masks must both have shape (P, {n}); got {r.shape} and {h.shape}"
         )
     problem = demonstration_problem(w, items, pr, t_star, chunk_size=chunk_size)
-    return _evaluate(problem, r, h, beta, keep_probs=keep_probs)
+    return evaluate_paper_setting(problem, r, h, beta, keep_probs=keep_probs)
 
 
 def demonstration_problem(
@@ -290,15 +291,18 @@ def demonstration_problem(
     )
 
 
-def _evaluate(
+def evaluate_paper_setting(
     problem: ChoiceProblem,
-    robot: npt.NDArray[np.bool_],
-    human: npt.NDArray[np.bool_],
+    robot: npt.ArrayLike,
+    human: npt.ArrayLike,
     beta: float,
     *,
-    keep_probs: bool,
+    keep_probs: bool = True,
 ) -> EvaluationBatch:
-    """The paper's setting: an optimal human, a Boltzmann robot with ``beta``, ``tol = 1e-9``."""
+    """The pipeline (:func:`~csmisspec_theory.core.pipeline.evaluate`) in the paper's setting.
+
+    An optimal human, a Boltzmann robot with ``beta`` on both sides, ``tol = 1e-9``.
+    """
     return evaluate(
         problem,
         robot,

@@ -9,11 +9,10 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import Prior
-from csmisspec_theory.core.pipeline import ChoiceProblem, evaluate
+from csmisspec_theory.core.pipeline import ChoiceProblem
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.core.sampling import IndexPair
-from csmisspec_theory.feedback.demonstration import EVALUATION_TOL, demonstration_problem
-from csmisspec_theory.models import BoltzmannRobot, OptimalHuman
+from csmisspec_theory.feedback.demonstration import demonstration_problem, evaluate_paper_setting
 from csmisspec_theory.worlds.gridworld import Gridworld, Trajectory, master_choice_set
 
 __all__ = ["WorldSetup", "evaluate_setup", "pair_masks", "setup_world"]
@@ -97,15 +96,7 @@ def evaluate_setup(
     The optimal human and the Boltzmann robot with ``beta`` on both sides, ``tol = 1e-9``
     (:func:`~csmisspec_theory.core.pipeline.evaluate`).
     """
-    return evaluate(
-        setup.problem,
-        robot,
-        human,
-        human_model=OptimalHuman(EVALUATION_TOL),
-        robot_model=BoltzmannRobot(beta),
-        tol=EVALUATION_TOL,
-        keep_probs=keep_probs,
-    )
+    return evaluate_paper_setting(setup.problem, robot, human, beta, keep_probs=keep_probs)
 
 
 def pair_masks(pairs: Sequence[IndexPair], n: int) -> tuple[BoolArray, BoolArray]:
