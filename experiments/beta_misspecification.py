@@ -19,7 +19,6 @@ Writes ``beta_grid.csv`` (one row per class, β_R and β_H), ``beta_grid.md`` (p
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -37,6 +36,7 @@ from csmisspec_theory.reproduction import (
     run_script,
     script_parser,
     setup_world,
+    write_table,
 )
 from csmisspec_theory.validation import check_beta
 from csmisspec_theory.worlds.gridworld import PAPER_SEEDS, theta_star_at
@@ -200,13 +200,8 @@ def heatmap(config: Config, rows: list[dict[str, float | str]], path: Path) -> N
 def main(config: Config) -> list[dict[str, float | str]]:
     rows = grid(config)
     out = Path(config.out)
-    out.mkdir(parents=True, exist_ok=True)
-    with (out / "beta_grid.csv").open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
     text = markdown(config, rows)
-    (out / "beta_grid.md").write_text(text)
+    write_table(out, "beta_grid", rows, text)
     heatmap(config, rows, out / "beta_heatmap.png")
     print(text)
     print(f"wrote {out / 'beta_grid.csv'}, {out / 'beta_grid.md'}, {out / 'beta_heatmap.png'}")

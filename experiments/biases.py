@@ -22,7 +22,6 @@ Writes ``biases.csv``, ``biases.md`` and ``biases.png`` (stacked class frequenci
 from __future__ import annotations
 
 import argparse
-import csv
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -48,6 +47,7 @@ from csmisspec_theory.reproduction import (
     run_script,
     script_parser,
     setup_world,
+    write_table,
 )
 from csmisspec_theory.worlds.gridworld import PAPER_SEEDS, theta_star_at
 
@@ -214,13 +214,8 @@ def figure(rows: list[dict[str, float | str]], path: Path) -> None:
 def main(config: Config) -> list[dict[str, float | str]]:
     rows = summarise(config)
     out = Path(config.out)
-    out.mkdir(parents=True, exist_ok=True)
-    with (out / "biases.csv").open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
     text = markdown(config, rows)
-    (out / "biases.md").write_text(text)
+    write_table(out, "biases", rows, text)
     figure(rows, out / "biases.png")
     print(text)
     print(f"wrote {out / 'biases.csv'}, {out / 'biases.md'}, {out / 'biases.png'}")

@@ -22,7 +22,6 @@ Writes ``detection.csv``, ``detection.md`` and ``detection_auc.png`` to ``--out`
 from __future__ import annotations
 
 import argparse
-import csv
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -42,6 +41,7 @@ from csmisspec_theory.reproduction import (
     run_script,
     script_parser,
     setup_world,
+    write_table,
 )
 from csmisspec_theory.worlds.gridworld import PAPER_SEEDS, theta_star_at
 
@@ -195,13 +195,8 @@ def figure(config: Config, rows: list[dict[str, float | str]], path: Path) -> No
 def main(config: Config) -> list[dict[str, float | str]]:
     rows = summary(config, run(config))
     out = Path(config.out)
-    out.mkdir(parents=True, exist_ok=True)
-    with (out / "detection.csv").open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
     text = markdown(config, rows)
-    (out / "detection.md").write_text(text)
+    write_table(out, "detection", rows, text)
     if config.figures:
         figure(config, rows, out / "detection_auc.png")
     print(text)

@@ -48,7 +48,7 @@ from csmisspec_theory.feedback.correction import evaluate_corrections
 from csmisspec_theory.feedback.estop import delay_masks, estop_problem
 from csmisspec_theory.feedback.ranking import evaluate_rankings
 from csmisspec_theory.feedback.world_state import evaluate_world_state
-from csmisspec_theory.reproduction import nonnegative_int, run_script, script_parser
+from csmisspec_theory.reproduction import nonnegative_int, run_script, script_parser, write_table
 from csmisspec_theory.worlds.gridworld import (
     PAPER_SEEDS,
     Gridworld,
@@ -315,12 +315,8 @@ def main(config: Config) -> list[dict[str, object]]:
         w = csv.writer(f)
         w.writerow(["type", "world", "class", "entropy_change", "regret"])
         w.writerows([(a, b, c, repr(d), repr(e)) for a, b, c, d, e in data])
-    with open(out / "summary.csv", "w", newline="") as f:
-        dw = csv.DictWriter(f, fieldnames=list(table[0]))
-        dw.writeheader()
-        dw.writerows(table)
     text = markdown(table)
-    (out / "summary.md").write_text(text)
+    write_table(out, "summary", table, text)
     if config.figure:
         figure(data, out / "feedback_types.png")
     print(text, end="")

@@ -18,7 +18,6 @@ regret), ``repeated.md`` and ``repeated.png`` (mass on θ* against n per class) 
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -35,6 +34,7 @@ from csmisspec_theory.reproduction import (
     run_script,
     script_parser,
     setup_world,
+    write_table,
 )
 from csmisspec_theory.validation import check_beta
 from csmisspec_theory.worlds.gridworld import PAPER_SEEDS, theta_star_at
@@ -175,13 +175,8 @@ def figure(config: Config, rows: list[dict[str, float | str]], path: Path) -> No
 def main(config: Config) -> list[dict[str, float | str]]:
     rows = run(config)
     out = Path(config.out)
-    out.mkdir(parents=True, exist_ok=True)
-    with (out / "repeated.csv").open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
     text = markdown(config, rows)
-    (out / "repeated.md").write_text(text)
+    write_table(out, "repeated", rows, text)
     figure(config, rows, out / "repeated.png")
     print(text)
     print(f"wrote {out / 'repeated.csv'}, {out / 'repeated.md'}, {out / 'repeated.png'}")

@@ -26,7 +26,6 @@ P(regret > 1)) and ``robust_regret_cdf.png`` (the regret CDF per class) to ``--o
 from __future__ import annotations
 
 import argparse
-import csv
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
@@ -54,6 +53,7 @@ from csmisspec_theory.reproduction import (
     run_script,
     script_parser,
     setup_world,
+    write_table,
 )
 from csmisspec_theory.worlds.gridworld import PAPER_SEEDS, theta_star_at
 
@@ -215,13 +215,8 @@ def main(config: Config) -> list[dict[str, float | str]]:
     regrets = run(config)
     rows = summary(regrets)
     out = Path(config.out)
-    out.mkdir(parents=True, exist_ok=True)
-    with (out / "robust_inference.csv").open("w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
     text = markdown(config, rows)
-    (out / "robust_inference.md").write_text(text)
+    write_table(out, "robust_inference", rows, text)
     if config.figures:
         cdf_figure(regrets, out / "robust_regret_cdf.png")
     print(text)

@@ -35,6 +35,7 @@ from csmisspec_theory.reproduction.scripts import (
     run_script,
     script_config,
     script_parser,
+    write_table,
 )
 from csmisspec_theory.reproduction.setup import (
     WorldSetup,
@@ -75,4 +76,5 @@ __all__ = [
     "script_parser",
     "setup_from_master",
     "setup_world",
+    "write_table",
 ]

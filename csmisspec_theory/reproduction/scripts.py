@@ -3,15 +3,24 @@
 from __future__ import annotations
 
 import argparse
+import csv
 import dataclasses
 import sys
 from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
 from typing import Any, TypeVar
 
 from csmisspec_theory.errors import CsMisspecError, describe_os_error
 from csmisspec_theory.validation import check_beta
 
-__all__ = ["click_user_errors", "nonnegative_int", "run_script", "script_config", "script_parser"]
+__all__ = [
+    "click_user_errors",
+    "nonnegative_int",
+    "run_script",
+    "script_config",
+    "script_parser",
+    "write_table",
+]
 
 _C = TypeVar("_C")
 _F = TypeVar("_F", bound=Callable[..., Any])
@@ -118,3 +127,24 @@ def run_script(
         raise SystemExit(0) from None
     except OSError as exc:
         parser.exit(2, f"error: {describe_os_error(exc)}\n")
+
+
+def write_table(
+    out: str | Path, stem: str, rows: Sequence[Mapping[str, Any]], markdown: str
+) -> tuple[Path, Path]:
+    """Write an experiment's table as ``OUT/STEM.csv`` (one row a mapping) and ``OUT/STEM.md``.
+
+    The folder is created; the CSV's columns are the first row's keys.
+
+    Returns:
+        The two paths written.
+    """
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    csv_path, md_path = folder / f"{stem}.csv", folder / f"{stem}.md"
+    with csv_path.open("w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+    md_path.write_text(markdown)
+    return csv_path, md_path
