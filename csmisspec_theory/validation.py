@@ -32,6 +32,7 @@ __all__ = [
     "as_sequence",
     "check_beta",
     "check_index",
+    "check_pair_masks",
     "check_real",
     "check_rng",
     "check_size",
@@ -344,6 +345,31 @@ def as_array(value: Any, name: str) -> npt.NDArray[Any]:
         raise InvalidArgumentError(
             f"{name} must be a regular (non-ragged) array, got {value!r:.80}"
         ) from None
+
+
+def check_pair_masks(
+    robot: Any, human: Any, n: int
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
+    """``C_R`` and ``C_H`` membership masks over a master set of ``n``: boolean, both ``(P, n)``.
+
+    Raises:
+        InvalidTypeError: For masks that are not boolean.
+        InvalidArgumentError: For ragged masks or masks of other shapes.
+
+    Examples:
+        >>> r, h = check_pair_masks([[True, False]], [[True, True]], 2)
+        >>> r.shape, h.dtype
+        ((1, 2), dtype('bool'))
+    """
+    r = as_array(robot, "robot")
+    h = as_array(human, "human")
+    if r.dtype != np.bool_ or h.dtype != np.bool_:
+        raise InvalidTypeError("robot and human must be boolean membership masks")
+    if r.ndim != 2 or r.shape != h.shape or r.shape[1] != n:
+        raise InvalidArgumentError(
+            f"robot and human masks must both have shape (P, {n}); got {r.shape} and {h.shape}"
+        )
+    return r, h
 
 
 def readonly(arr: npt.NDArray[Any]) -> npt.NDArray[Any]:

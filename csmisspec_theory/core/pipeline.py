@@ -44,7 +44,13 @@ from csmisspec_theory.core.measures import (
 )
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
-from csmisspec_theory.validation import TIE_TOL, as_array, check_tol, float_array, readonly
+from csmisspec_theory.validation import (
+    TIE_TOL,
+    check_pair_masks,
+    check_tol,
+    float_array,
+    readonly,
+)
 
 __all__ = [
     "ChoiceProblem",
@@ -165,19 +171,6 @@ class ChoiceProblem:
         return int(self.true_values.shape[0])
 
 
-def _check_masks(problem: ChoiceProblem, robot: Any, human: Any) -> tuple[BoolArray, BoolArray]:
-    r = as_array(robot, "robot")
-    h = as_array(human, "human")
-    if r.dtype != np.bool_ or h.dtype != np.bool_:
-        raise InvalidTypeError("robot and human must be boolean membership masks")
-    n = problem.size
-    if r.ndim != 2 or r.shape != h.shape or r.shape[1] != n:
-        raise InvalidArgumentError(
-            f"robot and human masks must both have shape (P, {n}); got {r.shape} and {h.shape}"
-        )
-    return r, h
-
-
 def evaluate(
     problem: ChoiceProblem,
     robot: npt.ArrayLike,
@@ -230,7 +223,7 @@ def evaluate(
     """
     if not isinstance(problem, ChoiceProblem):
         raise InvalidTypeError(f"problem must be a ChoiceProblem, got {type(problem).__name__}")
-    r, h = _check_masks(problem, robot, human)
+    r, h = check_pair_masks(robot, human, problem.size)
     t = check_tol(tol)
     infer_r = robot_model
     infer_h = infer_r if reference_model is None else reference_model

@@ -32,7 +32,7 @@ from csmisspec_theory.core.results import EvaluationBatch, PairEvaluation
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
 from csmisspec_theory.models import BoltzmannRobot, GivenChoices, OptimalHuman
-from csmisspec_theory.validation import TIE_TOL, as_sequence
+from csmisspec_theory.validation import TIE_TOL, as_sequence, check_pair_masks
 from csmisspec_theory.worlds.gridworld import Trajectory
 from csmisspec_theory.worlds.gridworld.planning import planner_for
 from csmisspec_theory.worlds.gridworld.world import Gridworld, check_thetas
@@ -248,14 +248,7 @@ def evaluate_masks(
     w, t_star, pr = _check_common(world, theta_star, prior)
     items = _master_items(master)
     n = len(items)
-    r = np.asarray(robot)
-    h = np.asarray(human)
-    if r.dtype != np.bool_ or h.dtype != np.bool_:
-        raise InvalidTypeError("robot and human must be boolean membership masks")
-    if r.ndim != 2 or r.shape != h.shape or r.shape[1] != n:
-        raise InvalidArgumentError(
-            f"robot and human masks must both have shape (P, {n}); got {r.shape} and {h.shape}"
-        )
+    r, h = check_pair_masks(robot, human, n)
     problem = demonstration_problem(w, items, pr, t_star, chunk_size=chunk_size)
     return evaluate_paper_setting(problem, r, h, beta, keep_probs=keep_probs)
 

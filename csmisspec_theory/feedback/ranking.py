@@ -26,11 +26,11 @@ from csmisspec_theory.core.inference import Observation, posterior_sequence
 from csmisspec_theory.core.masks import MaskClassification, classify_masks
 from csmisspec_theory.core.pipeline import ChoiceProblem, HumanModel, measure
 from csmisspec_theory.core.results import EvaluationBatch
-from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
+from csmisspec_theory.errors import InvalidArgumentError, UndefinedMeasureError
 from csmisspec_theory.feedback.demonstration import EVALUATION_TOL
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
 from csmisspec_theory.models import OptimalHuman
-from csmisspec_theory.validation import as_int, check_beta
+from csmisspec_theory.validation import as_int, check_beta, check_pair_masks
 
 __all__ = ["RANKING", "RankingEvaluation", "evaluate_rankings", "optimal_rankings"]
 
@@ -58,15 +58,7 @@ class RankingEvaluation:
 def _masks(
     problem: ChoiceProblem, robot: npt.ArrayLike, human: npt.ArrayLike
 ) -> tuple[BoolArray, BoolArray]:
-    r, h = np.asarray(robot), np.asarray(human)
-    if r.dtype != np.bool_ or h.dtype != np.bool_:
-        raise InvalidTypeError("robot and human must be boolean membership masks")
-    if r.ndim != 2 or r.shape != h.shape or r.shape[1] != problem.size:
-        raise InvalidArgumentError(
-            f"robot and human masks must both have shape (P, {problem.size}); got {r.shape} "
-            f"and {h.shape}"
-        )
-    return r, h
+    return check_pair_masks(robot, human, problem.size)
 
 
 def _check_m(m: object, human: BoolArray) -> int:

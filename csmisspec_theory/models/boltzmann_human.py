@@ -27,9 +27,16 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.errors import InvalidArgumentError
 from csmisspec_theory.models.humans import optimal_human_choices
-from csmisspec_theory.validation import TIE_TOL, check_beta, check_rng, check_tol, float_array
+from csmisspec_theory.validation import (
+    TIE_TOL,
+    check_beta,
+    check_pair_masks,
+    check_rng,
+    check_tol,
+    float_array,
+)
 
 __all__ = ["BoltzmannHuman", "SampledHuman"]
 
@@ -42,13 +49,7 @@ def _masks(values: npt.ArrayLike, robot: npt.ArrayLike, human: npt.ArrayLike) ->
     FloatArray, BoolArray, BoolArray
 ]:  # fmt: skip
     v = float_array(values, "values", 1)
-    r, h = np.asarray(robot), np.asarray(human)
-    if r.dtype != np.bool_ or h.dtype != np.bool_:
-        raise InvalidTypeError("robot and human must be boolean membership masks")
-    if r.ndim != 2 or r.shape != h.shape or r.shape[1] != v.size:
-        raise InvalidArgumentError(
-            f"robot and human masks must both have shape (P, {v.size}); got {r.shape} and {h.shape}"
-        )
+    r, h = check_pair_masks(robot, human, v.size)
     if h.shape[0] and not bool(h.any(axis=1).all()):
         bad = int(np.flatnonzero(~h.any(axis=1))[0])
         raise InvalidArgumentError(f"human[{bad}] is an empty choice set")

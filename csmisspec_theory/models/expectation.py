@@ -44,7 +44,7 @@ from csmisspec_theory.core.pipeline import ChoiceProblem, HumanModel, RobotModel
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
 from csmisspec_theory.models.humans import GivenChoices
-from csmisspec_theory.validation import TIE_TOL, as_int, check_rng, check_tol
+from csmisspec_theory.validation import TIE_TOL, as_int, check_pair_masks, check_rng, check_tol
 
 __all__ = [
     "MEASURES",
@@ -80,14 +80,7 @@ def _check(problem: object, robot: npt.ArrayLike, human: npt.ArrayLike) -> tuple
 ]:  # fmt: skip
     if not isinstance(problem, ChoiceProblem):
         raise InvalidTypeError(f"problem must be a ChoiceProblem, got {type(problem).__name__}")
-    r, h = np.asarray(robot), np.asarray(human)
-    if r.dtype != np.bool_ or h.dtype != np.bool_:
-        raise InvalidTypeError("robot and human must be boolean membership masks")
-    if r.ndim != 2 or r.shape != h.shape or r.shape[1] != problem.size:
-        raise InvalidArgumentError(
-            f"robot and human masks must both have shape (P, {problem.size}); got {r.shape} "
-            f"and {h.shape}"
-        )
+    r, h = check_pair_masks(robot, human, problem.size)
     return problem, r, h
 
 
