@@ -27,7 +27,13 @@ from csmisspec_theory.core.choices import (
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.validation import as_array, check_tol, float_array
 
-__all__ = ["MaskClassification", "classification_from_parts", "classify_masks"]
+__all__ = [
+    "SUBSET_PAIRS_MAX_N",
+    "MaskClassification",
+    "classification_from_parts",
+    "classify_masks",
+    "classify_subset_pairs",
+]
 
 T = TypeVar("T")
 
@@ -269,3 +275,123 @@ def classification_from_parts(
         best=np.asarray(best).astype(np.intp),
         v_star=np.asarray(v_star, dtype=np.float64),
     )
+
+
+SUBSET_PAIRS_MAX_N = 12
+"""Largest master set :func:`classify_subset_pairs` enumerates (``(2¹² − 1)²`` ≈ 16.8 M pairs)."""
+
+_CHUNK_PAIRS = 2**21
+"""Pairs classified at once by :func:`classify_subset_pairs` (bounds its working memory)."""
+
+
+def classify_subset_pairs(values: npt.ArrayLike, *, tol: float = 0.0) -> MaskClassification:
+    """Classify every ordered pair of non-empty subsets of a small master set, bit by bit.
+
+    The same classification as ``classify_masks(values, *enumerate_pairs(n), tol=tol)`` (the
+    optimal human), tuple for tuple and in the same order (pair ``(C_R, C_H)`` at
+    ``(r − 1)·(2ⁿ − 1) + (h − 1)`` where ``r`` and ``h`` are the sets' bit codes, element ``j``
+    being bit ``j``), but computed from per-subset tables with integer bit operations instead of
+    ``(P, n)`` masks: the tie classes of each union, its top tie class and the lowest member of a
+    set are looked up once per subset, so ``n = 12`` (16.8 M pairs) takes seconds.
+
+    Args:
+        values: True rewards of the master set, shape ``(n,)`` with ``1 ≤ n ≤ 12``, finite.
+        tol: Tie tolerance ``≥ 0``.
+
+    Returns:
+        The :class:`MaskClassification` of all ``(2ⁿ − 1)²`` pairs.
+
+    Raises:
+        InvalidArgumentError: For ``n`` outside ``1 … 12``, non-finite values or a bad ``tol``.
+
+    Examples:
+        >>> out = classify_subset_pairs([1.0, 0.0])
+        >>> [str(c) for c in out.classes()]  # codes 1 = {0}, 2 = {1}, 3 = {0, 1}
+        ['EXACT', 'DETECTABLE', 'A1', 'DETECTABLE', 'EXACT', 'DETECTABLE', 'A2', 'B2', 'EXACT']
+    """
+    t = check_tol(tol)
+    v = float_array(values, "values", 1)
+    n = v.size
+    if not 1 <= n <= SUBSET_PAIRS_MAX_N:
+        raise InvalidArgumentError(
+            f"values must hold 1 to {SUBSET_PAIRS_MAX_N} rewards for an exhaustive "
+            f"classification, got {n}"
+        )
+    k = 2**n - 1
+    tables = _SubsetTables.build(v, t)
+    out = {
+        "code": np.empty(k * k, dtype=np.int8),
+        "human_choice": np.empty(k * k, dtype=np.intp),
+        "relation": np.empty(k * k, dtype=np.int8),
+        "optimum": np.empty(k * k, dtype=np.int8),
+        "best": np.empty(k * k, dtype=np.intp),
+        "v_star": np.empty(k * k, dtype=np.float64),
+    }
+    rows = max(1, _CHUNK_PAIRS // k)
+    human = np.arange(1, k + 1, dtype=np.int32)[None, :]
+    for lo in range(0, k, rows):
+        robot = np.arange(lo + 1, min(lo + rows, k) + 1, dtype=np.int32)[:, None]
+        part = tables.classify(robot, human)
+        span = slice(lo * k, lo * k + part.code.shape[0])
+        for name, array in out.items():
+            array[span] = getattr(part, name)
+    return MaskClassification(**out)
+
+
+@dataclass(frozen=True)
+class _SubsetTables:
+    """Per-subset lookup tables of :func:`classify_subset_pairs` (index: a set's bit code)."""
+
+    n: int
+    tied: npt.NDArray[np.int32]  # (2ⁿ·n,): members of union u tied with element e, at u·n + e
+    top: npt.NDArray[np.intp]  # (2ⁿ,): an element of highest value in the set
+    top_class: npt.NDArray[np.int32]  # (2ⁿ,): the members of the set's top tie class
+    v_star: npt.NDArray[np.float64]  # (2ⁿ,): the set's highest value
+    lowest: npt.NDArray[np.intp]  # (2ⁿ,): the set's lowest member
+
+    @classmethod
+    def build(cls, v: npt.NDArray[np.float64], tol: float) -> _SubsetTables:
+        n = v.size
+        codes = np.arange(2**n)
+        bits = ((codes[:, None] >> np.arange(n)) & 1).astype(bool)
+        level = _mask_tie_classes(v, bits | ~bits.any(axis=1, keepdims=True), tol)
+        same = (level[:, :, None] == level[:, None, :]) & bits[:, None, :]
+        tied = (same * (1 << np.arange(n))).sum(axis=2).astype(np.int32)
+        masked = np.where(bits, v[None, :], -np.inf)
+        top = np.argmax(masked, axis=1)
+        return cls(
+            n=n,
+            tied=tied.ravel(),
+            top=top,
+            top_class=tied[codes, top],
+            v_star=masked.max(axis=1),
+            lowest=np.argmax(bits, axis=1).astype(np.intp),
+        )
+
+    def classify(
+        self, robot: npt.NDArray[np.int32], human: npt.NDArray[np.int32]
+    ) -> MaskClassification:
+        """Classify the pairs of bit codes ``robot`` ``(R, 1)`` × ``human`` ``(1, H)``."""
+        r, h = robot, human
+        union = r | h
+        cand = h & self.tied[union * self.n + self.top[h]]  # C_H's top tie class in the union
+        pref = cand & r
+        choice = self.lowest[np.where(pref != 0, pref, cand)]
+        attains = self.top_class[union]
+        in_both, in_robot = attains & r & h, attains & r & ~h
+        both, robot_only = in_both != 0, in_robot != 0
+        optimum = np.where(both, 0, np.where(robot_only, 1, 2))
+        best = self.lowest[np.where(both, in_both, np.where(robot_only, in_robot, attains & ~r))]
+        r_extra, h_extra = (r & ~h) != 0, (h & ~r) != 0
+        rel = np.where(
+            r == h, 0, np.where(~r_extra, 1, np.where(~h_extra, 2, np.where((r & h) != 0, 3, 4)))
+        )
+        inside = ((r >> choice) & 1).astype(bool)
+        return classification_from_parts(
+            inside.ravel(),
+            rel.ravel(),
+            optimum.ravel(),
+            choice.ravel(),
+            best.ravel(),
+            self.v_star[union].ravel(),
+        )

@@ -57,6 +57,7 @@ __all__ = [
     "HumanModel",
     "Planner",
     "RobotModel",
+    "case_measures",
     "evaluate",
     "measure",
 ]
@@ -261,6 +262,64 @@ def evaluate(
         (probs_u, ent_u, means_u, case_of),
         keep_probs=keep_probs,
     )
+
+
+def case_measures(
+    problem: ChoiceProblem,
+    members: npt.ArrayLike,
+    chosen: npt.ArrayLike,
+    *,
+    robot_model: RobotModel,
+) -> tuple[FloatArray, FloatArray]:
+    """Entropy and true return of the belief of each case (set, chosen element), as in steps 3–5.
+
+    :func:`evaluate` computes, for each side of a tuple, the belief ``B(· | c, C)`` of its case
+    ``(C, c)``, that belief's entropy and the true return ``θ*·φ`` of the plan for it; a tuple's
+    ``ΔH`` is ``entropy[human case] − entropy[robot case]`` and its regret
+    ``ret[human case] − ret[robot case]``. This function returns those per-case numbers (the
+    same arithmetic, so the same bits), for callers that enumerate far more tuples than
+    distinct cases, such as the exact mode over every pair of subsets.
+
+    Args:
+        problem: The master set's values, the prior, ``θ*`` and the planner.
+        members: The cases' sets, boolean masks ``(Q, n)``.
+        chosen: The chosen element of each case, master indices ``(Q,)`` inside its set.
+        robot_model: The model that infers each case's belief (as ``evaluate``'s robot model).
+
+    Returns:
+        ``(entropies, returns)``, each ``(Q,)``.
+
+    Raises:
+        InvalidArgumentError: For masks of the wrong shape, empty sets or a chosen element
+            outside its set.
+
+    Examples:
+        >>> from csmisspec_theory.core.inference import Prior
+        >>> from csmisspec_theory.core.measures import ChoicePlanner
+        >>> from csmisspec_theory.models import BoltzmannRobot
+        >>> options = [[0.0], [1.0], [2.0]]
+        >>> problem = ChoiceProblem.linear(
+        ...     options, Prior([[1.0], [-1.0]]), [1.0], ChoicePlanner(options))
+        >>> ent, ret = case_measures(problem, [[True, True, True], [True, True, False]], [1, 1],
+        ...                          robot_model=BoltzmannRobot())
+        >>> round(float(ent[1] - ent[0]), 4), float(ret[1] - ret[0])  # B2 tuple of ``evaluate``
+        (-0.1109, 2.0)
+    """
+    m, _ = check_pair_masks(members, members, problem.size)
+    c = np.asarray(chosen)
+    if c.shape != (m.shape[0],) or not np.issubdtype(c.dtype, np.integer):
+        raise InvalidArgumentError(f"chosen must be {m.shape[0]} integer master indices, got {c!r}")
+    c = c.astype(np.intp)
+    if np.any((c < 0) | (c >= problem.size)) or not m[np.arange(m.shape[0]), c].all():
+        raise InvalidArgumentError("every chosen element must be a member of its set")
+    probs_u, ent_u, means_u, case_of = _beliefs(robot_model, problem, m, c)
+    if isinstance(problem.planner, BeliefPlanner):
+        _, _, ret_u = belief_plan_returns(
+            problem.planner, probs_u, problem.prior.thetas, problem.theta_star
+        )
+    else:
+        _, _, ret_u = plan_returns(problem.planner, means_u, problem.theta_star)
+    return ent_u[case_of], ret_u[case_of]
 
 
 def measure(

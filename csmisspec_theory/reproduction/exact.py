@@ -4,17 +4,17 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.choices import PAPER_CLASSES, MisspecificationClass
-from csmisspec_theory.core.masks import MaskClassification, classify_masks
-from csmisspec_theory.core.sampling import enumerate_pairs
+from csmisspec_theory.core.masks import SUBSET_PAIRS_MAX_N, classify_subset_pairs
+from csmisspec_theory.core.pipeline import case_measures
 from csmisspec_theory.errors import InvalidArgumentError
-from csmisspec_theory.reproduction.setup import WorldSetup, evaluate_setup
+from csmisspec_theory.models import BoltzmannRobot
+from csmisspec_theory.reproduction.setup import WorldSetup
 from csmisspec_theory.validation import TIE_TOL
 
 __all__ = ["ExactSummary", "exact_enumeration", "worst_in_robot_set"]
@@ -64,35 +64,17 @@ class ExactSummary:
     seconds: float
 
 
-def _class_means(
-    values: FloatArray,
-    cls: MaskClassification,
-    names: Sequence[str],
-    counts: dict[str, int],
-    sym_expectation: Callable[[FloatArray, npt.NDArray[np.bool_]], float],
-) -> dict[str, float]:
-    """Uniform-over-the-class means.
-
-    The swap-closed A3 class is summed pair by pair with its swaps (:func:`math.fsum`), so
-    anti-symmetric measures give exactly 0.0 there too.
-    """
-    out = {}
-    for c in names:
-        if not counts[c]:
-            out[c] = math.nan
-        elif c == "A3":
-            out[c] = sym_expectation(values, cls.where(c))
-        else:
-            out[c] = float(np.mean(values[cls.where(c)]))
-    return out
-
-
 def exact_enumeration(setup: WorldSetup, beta: float, n: int) -> ExactSummary:
     """Enumerate every ordered pair of subsets of the first ``n`` master elements (SPEC §4).
 
-    All ``(2ⁿ − 1)²`` pairs are classified; the non-DETECTABLE ones go through the evaluation
-    pipeline in one batch, which computes beliefs and plans once per distinct (set, chosen
-    element), at most ``n·2ⁿ`` of them.
+    All ``(2ⁿ − 1)²`` pairs are classified bit by bit
+    (:func:`~csmisspec_theory.core.masks.classify_subset_pairs`, the optimal human at
+    ``tol = 1e-9``), and the measures are assembled from per-case tables: the belief, entropy
+    and plan of each distinct (set, chosen element) case, at most ``n·2ⁿ⁻¹`` of them, computed
+    once by the evaluation pipeline (:func:`~csmisspec_theory.core.pipeline.case_measures`, the
+    Boltzmann robot with ``beta``). A pair's ``ΔH`` and regret are then a difference of two
+    table entries, the very numbers :func:`~csmisspec_theory.reproduction.setup.evaluate_setup`
+    gives for it. A pair and its swap sit at transposed places of the ``(2ⁿ − 1)²`` layout.
 
     Raises:
         InvalidArgumentError: For ``n`` outside ``1 … min(12, |C_M|)``.
@@ -108,63 +90,135 @@ def exact_enumeration(setup: WorldSetup, beta: float, n: int) -> ExactSummary:
     """
     t0 = time.perf_counter()
     size = len(setup.master)
-    if not 1 <= n <= min(12, size):
+    if not 1 <= n <= min(SUBSET_PAIRS_MAX_N, size):
         raise InvalidArgumentError(
             f"exact enumeration needs 1 <= n <= min(12, |C_M| = {size}), got n = {n}"
         )
     sub = setup.head(n)
-    robot, human = enumerate_pairs(n)
-    cls = classify_masks(sub.values, robot, human, tol=TIE_TOL)
-    choice = cls.human_choice
-    ok = ~cls.where(M.DETECTABLE)
-    batch = evaluate_setup(sub, robot[ok], human[ok], beta, keep_probs=False)
-    dh = np.full(len(cls), np.nan)
-    reg = np.full(len(cls), np.nan)
-    dh[ok] = batch.entropy_change
-    reg[ok] = batch.regret
     k = 2**n - 1
-    idx = np.arange(len(cls))
-    swap_idx = (idx % k) * k + idx // k  # pair (r, h) is at r*k + h; its swap at h*k + r
-
-    def sym_expectation(values: FloatArray, members: npt.NDArray[np.bool_]) -> float:
-        sel = np.flatnonzero(members & (idx < swap_idx))
-        diag = np.flatnonzero(members & (idx == swap_idx))
-        total = members.sum()
-        if total == 0:
-            return math.nan
-        terms = (values[sel] + values[swap_idx[sel]]).tolist() + values[diag].tolist()
-        return math.fsum(terms) / float(total)
-
-    a1a2 = cls.where(M.A1) | cls.where(M.A2)
-    a3 = cls.where(M.A3)
-    sym = a1a2 | a3
-    anti = max(
-        float(np.max(np.abs(reg[sym] + reg[swap_idx[sym]]), initial=0.0)),
-        float(np.max(np.abs(dh[sym] + dh[swap_idx[sym]]), initial=0.0)),
-    )
-    both_ok = ok & ok[swap_idx]
-    violations = int(np.sum(both_ok & (choice != choice[swap_idx])))
-    worst = ok & worst_in_robot_set(sub.values, robot, choice)
-    single = human.sum(axis=1) == 1
+    cls = classify_subset_pairs(sub.values, tol=TIE_TOL)
+    code = cls.code.reshape(k, k)
+    choice = cls.human_choice.reshape(k, k)
     names = [str(c) for c in (*PAPER_CLASSES, M.EXACT)]
-    counts = {c: int(np.sum(cls.where(c))) for c in names}
+    where = {c: code == M(c).int_code for c in names}
+    ok = code != M.DETECTABLE.int_code
+    dh, reg = _pair_measures(sub, beta, choice, ok)
+    dh_sym, reg_sym = _Swapped(dh, where), _Swapped(reg, where)
+    codes = np.arange(1, k + 1)
+    worst = ok & _worst_codes(sub.values, codes[:, None], choice)
+    single = np.broadcast_to(_popcount(codes)[None, :] == 1, (k, k))
+    counts = {c: int(np.count_nonzero(where[c])) for c in names}
     return ExactSummary(
         world=setup.name,
         n=n,
         pairs=len(cls),
         counts=counts,
-        mean_entropy_change=_class_means(dh, cls, names, counts, sym_expectation),
-        mean_regret=_class_means(reg, cls, names, counts, sym_expectation),
-        a1a2_expected_regret=sym_expectation(reg, a1a2),
-        a1a2_expected_entropy_change=sym_expectation(dh, a1a2),
-        a3_expected_regret=sym_expectation(reg, a3),
-        a3_expected_entropy_change=sym_expectation(dh, a3),
-        max_abs_antisymmetry=anti,
-        condition_violations=violations,
-        worst_by_class={c: int(np.sum(worst & ~single & cls.where(c))) for c in names},
-        worst_singleton_by_class={c: int(np.sum(worst & single & cls.where(c))) for c in names},
+        mean_entropy_change=_class_means(dh_sym, where, counts),
+        mean_regret=_class_means(reg_sym, where, counts),
+        a1a2_expected_regret=reg_sym.mean("A1", "A2"),
+        a1a2_expected_entropy_change=dh_sym.mean("A1", "A2"),
+        a3_expected_regret=reg_sym.mean("A3"),
+        a3_expected_entropy_change=dh_sym.mean("A3"),
+        max_abs_antisymmetry=max(reg_sym.max_abs_sum(), dh_sym.max_abs_sum()),
+        condition_violations=int(np.count_nonzero(ok & ok.T & (choice != choice.T))),
+        worst_by_class={c: int(np.count_nonzero(worst & ~single & where[c])) for c in names},
+        worst_singleton_by_class={
+            c: int(np.count_nonzero(worst & single & where[c])) for c in names
+        },
         seconds=time.perf_counter() - t0,
     )
+
+
+def _pair_measures(
+    sub: WorldSetup, beta: float, choice: npt.NDArray[np.intp], ok: npt.NDArray[np.bool_]
+) -> tuple[FloatArray, FloatArray]:
+    """``ΔH`` and regret of every pair ``[r, h]`` (NaN where DETECTABLE), from per-case tables."""
+    n = sub.problem.size
+    k = 2**n - 1
+    bits = ((np.arange(1, k + 1)[:, None] >> np.arange(n)) & 1).astype(bool)
+    case_set, case_chosen = np.nonzero(bits)  # row-major: set by set, members in order
+    case_at = np.zeros(k * n, dtype=np.int32)  # case of (set row s, element e) at s·n + e
+    case_at[case_set * n + case_chosen] = np.arange(case_set.size)
+    ent, ret = case_measures(
+        sub.problem, bits[case_set], case_chosen, robot_model=BoltzmannRobot(beta)
+    )
+    rows = np.arange(k, dtype=np.int32) * n
+    pick = choice.astype(np.int32)
+    human_case = case_at[rows[None, :] + pick]
+    robot_case = case_at[rows[:, None] + pick]  # a DETECTABLE pair's is junk, masked below
+    dh = np.where(ok, ent[human_case] - ent[robot_case], np.nan)
+    reg = np.where(ok, ret[human_case] - ret[robot_case], np.nan)
+    return dh, reg
+
+
+class _Swapped:
+    """A measure over the ``[r, h]`` layout with each pair's sum with its swap (the transpose)."""
+
+    def __init__(self, values: FloatArray, where: dict[str, npt.NDArray[np.bool_]]) -> None:
+        self.values = values
+        self.sums = values + values.T
+        self.where = where
+        self._means: dict[tuple[str, ...], float] = {}
+
+    def mean(self, *classes: str) -> float:
+        """Mean over the swap-closed union of ``classes``, summed with the swaps exactly.
+
+        Each pair above the diagonal is added to its swap first and the terms are summed with
+        :func:`math.fsum`, so an anti-symmetric measure gives exactly 0.0.
+        """
+        if classes not in self._means:
+            members = self.where[classes[0]]
+            for c in classes[1:]:
+                members = members | self.where[c]
+            total = int(np.count_nonzero(members))
+            if total == 0:
+                self._means[classes] = math.nan
+            else:
+                above = self.sums[np.triu(members, 1)]
+                diagonal = np.diagonal(self.values)[np.diagonal(members)]
+                terms = np.concatenate([above, diagonal])
+                exact = math.fsum(terms[terms != 0.0].tolist())
+                self._means[classes] = exact / float(total)
+        return self._means[classes]
+
+    def max_abs_sum(self) -> float:
+        """Largest ``|f(x, y) + f(y, x)|`` over the A1, A2 and A3 pairs."""
+        sym = self.where["A1"] | self.where["A2"] | self.where["A3"]
+        return float(np.max(np.abs(self.sums[sym]), initial=0.0))
+
+
+def _class_means(
+    measure: _Swapped, where: dict[str, npt.NDArray[np.bool_]], counts: dict[str, int]
+) -> dict[str, float]:
+    """Uniform-over-the-class means; the swap-closed A3 class summed with its swaps (exact)."""
+    out = {}
+    for c, members in where.items():
+        if not counts[c]:
+            out[c] = math.nan
+        elif c == "A3":
+            out[c] = measure.mean(c)
+        else:
+            out[c] = float(np.mean(measure.values[members]))
+    return out
+
+
+def _popcount(codes: npt.NDArray[np.int64]) -> npt.NDArray[np.int64]:
+    bits = (codes[:, None] >> np.arange(SUBSET_PAIRS_MAX_N)) & 1
+    out: npt.NDArray[np.int64] = bits.sum(axis=1)
+    return out
+
+
+def _worst_codes(
+    values: FloatArray, robot: npt.NDArray[np.int64], choice: npt.NDArray[np.intp]
+) -> npt.NDArray[np.bool_]:
+    """:func:`worst_in_robot_set` for robot sets given as bit codes (broadcast with ``choice``)."""
+    n = values.size
+    codes = np.arange(2**n)
+    members = ((codes[:, None] >> np.arange(n)) & 1).astype(bool)
+    lowest = np.where(members, values[None, :], np.inf).min(axis=1)  # +inf for the empty set
+    others = robot & ~(1 << choice)
+    flags: npt.NDArray[np.bool_] = (others != 0) & (values[choice] < lowest[others] - TIE_TOL)
+    return flags
 
 
 def worst_in_robot_set(
