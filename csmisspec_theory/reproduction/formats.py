@@ -52,6 +52,8 @@ def csv_table(headers: Sequence[str], rows: Sequence[Sequence[Any]]) -> str:
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow(headers)
+    # The csv module writes a Python float as its repr, which is number_text's text; numpy
+    # scalars are converted (their str is not always their repr).
     for row in rows:
-        writer.writerow([number_text(v) if isinstance(v, float | np.floating) else v for v in row])
+        writer.writerow([number_text(v) if isinstance(v, np.floating) else v for v in row])
     return buf.getvalue()

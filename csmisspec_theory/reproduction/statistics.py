@@ -9,6 +9,7 @@ import numpy as np
 import numpy.typing as npt
 
 __all__ = [
+    "RowQuantile",
     "bootstrap_interval",
     "bootstrap_statistics",
     "median_rows",
@@ -62,6 +63,13 @@ def bootstrap_statistics(
 ) -> FloatArray:
     """``stat`` of ``n`` bootstrap resamples of ``x``, drawn in memory-bounded blocks of rows.
 
+    The resamples are the rows of ``x[rng.integers(0, len(x), (n, len(x)))]``, drawn in blocks.
+    For the order statistics of this module (:data:`median_rows`, :data:`p95_rows`) the rows
+    are never materialised: each draw is mapped to the rank of its element in ``x`` (a 16-bit
+    integer while ``len(x) ≤ 65,536``), the ranks are sorted, and the statistic is read off the
+    sorted ranks with numpy's own interpolation; the same numbers, bit for bit, several times
+    faster than partitioning the floats.
+
     Examples:
         >>> g = np.random.default_rng(0)
         >>> bootstrap_statistics(np.array([1.0, 2.0]), median_rows, g, 3).shape
@@ -69,10 +77,17 @@ def bootstrap_statistics(
     """
     size = max(int(x.size), 1)
     block = max(1, _BLOCK_ELEMENTS // size)
+    ranked = _Ranked(x) if isinstance(stat, RowQuantile) and 0 < x.size <= 2**16 else None
     parts = []
     for lo in range(0, n, block):
-        idx = rng.integers(0, x.size, size=(min(block, n - lo), x.size))
-        parts.append(stat(x[idx]))
+        # int32 draws are the same numbers as int64 ones (numpy draws both from the same 32-bit
+        # stream for ranges below 2³²) and leave the generator in the same state, faster.
+        idx = rng.integers(0, x.size, size=(min(block, n - lo), x.size), dtype=np.int32)
+        if ranked is not None:
+            assert isinstance(stat, RowQuantile)
+            parts.append(stat.of_sorted_rows(ranked.sorted_rows(idx)))
+        else:
+            parts.append(stat(x[idx]))
     return np.concatenate(parts) if parts else np.zeros(0)
 
 
@@ -80,13 +95,76 @@ _BLOCK_ELEMENTS = 2**21
 """Resampled values held at once by a bootstrap (16 MiB of float64)."""
 
 
-def median_rows(a: FloatArray) -> FloatArray:
-    """The median of each row (the statistic of a bootstrap over resamples on axis 1)."""
-    out: FloatArray = np.median(a, axis=1)
-    return out
+class _Ranked:
+    """``x`` sorted, and the rank of each element, for order statistics of resamples."""
+
+    def __init__(self, x: FloatArray) -> None:
+        order = np.argsort(x, kind="stable")
+        self.sorted = x[order]
+        self.rank = np.empty(x.size, dtype=np.uint16)
+        self.rank[order] = np.arange(x.size)
+
+    def sorted_rows(self, idx: npt.NDArray[np.int32]) -> _SortedRows:
+        ranks = self.rank[idx]
+        ranks.sort(axis=1)
+        return _SortedRows(self.sorted, ranks)
 
 
-def p95_rows(a: FloatArray) -> FloatArray:
-    """The 95th percentile of each row."""
-    out: FloatArray = np.percentile(a, 95, axis=1)
-    return out
+class _SortedRows:
+    """Resample rows in sorted order, as sorted ranks into sorted values (read by column)."""
+
+    def __init__(self, values: FloatArray, ranks: npt.NDArray[np.uint16]) -> None:
+        self.values = values
+        self.ranks = ranks
+
+    def columns(self, lo: int, hi: int) -> FloatArray:
+        """Columns ``lo … hi − 1`` of the sorted resamples, ``(rows, hi − lo)``."""
+        out: FloatArray = self.values[self.ranks[:, lo:hi]]
+        return out
+
+
+class RowQuantile:
+    """A per-row order statistic of resamples: the median or a percentile (linear method).
+
+    Calling it on an ``(r, m)`` array gives ``numpy.median`` or ``numpy.percentile`` of each
+    row; :func:`bootstrap_statistics` reads the same numbers off sorted ranks instead.
+
+    Args:
+        q: The percentile in ``[0, 100]``, or ``None`` for the median.
+    """
+
+    def __init__(self, q: float | None) -> None:
+        self.q = q
+
+    def __call__(self, a: FloatArray) -> FloatArray:
+        """The statistic of each row of ``a``."""
+        out: FloatArray = (
+            np.median(a, axis=1) if self.q is None else np.percentile(a, self.q, axis=1)
+        )
+        return out
+
+    def of_sorted_rows(self, rows: _SortedRows) -> FloatArray:
+        """The statistic of each row, from the rows in sorted order (numpy's arithmetic)."""
+        m = rows.ranks.shape[1]
+        if self.q is None:  # numpy.median: the mean of the middle one or two
+            half = m // 2
+            middle = rows.columns(half, half + 1) if m % 2 else rows.columns(half - 1, half + 1)
+            med: FloatArray = np.mean(middle, axis=1)
+            return med
+        virtual = (m - 1) * (self.q / 100)  # numpy.percentile, method "linear"
+        below = int(np.floor(virtual))
+        gamma = float(virtual - below)
+        a = rows.columns(below, below + 1)[:, 0]
+        b = rows.columns(min(below + 1, m - 1), min(below + 1, m - 1) + 1)[:, 0]
+        diff = b - a
+        out: FloatArray = a + diff * gamma
+        if gamma >= 0.5:
+            out = b - diff * (1 - gamma)
+        return out
+
+
+median_rows = RowQuantile(None)
+"""The median of each row (the statistic of a bootstrap over resamples on axis 1)."""
+
+p95_rows = RowQuantile(95)
+"""The 95th percentile of each row (linear interpolation, as ``numpy.percentile``)."""

@@ -6,6 +6,7 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from csmisspec_theory.core.choices import PAPER_CLASSES
 from csmisspec_theory.core.results import EvaluationBatch
@@ -30,28 +31,40 @@ def per_sample_rows(run_name: str, run: RandomizedRun) -> tuple[list[str], list[
     rows: list[list[Any]] = []
     for setup, res, labels in zip(run.setups, run.results, run.labels, strict=True):
         counter: dict[str, int] = {}
-        for i, lab in enumerate(labels):
+        columns = zip(
+            res.robot.sum(axis=1).tolist(),
+            res.human.sum(axis=1).tolist(),
+            res.entropy_change.tolist(),
+            res.regret.tolist(),
+            res.human_choice.tolist(),
+            _members_text(res.robot),
+            _members_text(res.human),
+            res.mean_h.tolist(),
+            res.mean_r.tolist(),
+            strict=True,
+        )
+        for lab, (size_r, size_h, dh, reg, choice, robot, human, mean_h, mean_r) in zip(
+            labels, columns, strict=True
+        ):
             name = str(lab)
             tid = counter.get(name, 0)
             counter[name] = tid + 1
-            rows.append(
-                [
-                    run_name,
-                    setup.name,
-                    tid,
-                    name,
-                    int(res.robot[i].sum()),
-                    int(res.human[i].sum()),
-                    float(res.entropy_change[i]),
-                    float(res.regret[i]),
-                    int(res.human_choice[i]),
-                    " ".join(str(j) for j in np.flatnonzero(res.robot[i])),
-                    " ".join(str(j) for j in np.flatnonzero(res.human[i])),
-                    *[float(v) for v in res.mean_h[i]],
-                    *[float(v) for v in res.mean_r[i]],
-                ]
-            )
+            rows.append([run_name, setup.name, tid, name, size_r, size_h, dh, reg, choice,
+                         robot, human, *mean_h, *mean_r])  # fmt: skip
     return headers, rows
+
+
+def _members_text(masks: npt.NDArray[np.bool_]) -> list[str]:
+    """Each row's members as space-separated master indices ("0 3 4"), one text per mask."""
+    cache: dict[bytes, str] = {}
+    out = []
+    for row in masks:
+        key = row.tobytes()
+        text = cache.get(key)
+        if text is None:
+            text = cache[key] = " ".join(str(j) for j in np.flatnonzero(row).tolist())
+        out.append(text)
+    return out
 
 
 def tables(
