@@ -29,13 +29,16 @@ def _masks(pairs: list[tuple[tuple[int, ...], tuple[int, ...]]], n: int):
     return r, h
 
 
+@pytest.mark.parametrize("method", ["sequential", "vectorised"])
 @pytest.mark.parametrize("code", CLASSES)
 @given(values=values_st, seed=st.integers(0, 2**32 - 1))
-def test_every_sampled_tuple_has_the_class(code: str, values: list[float], seed: int) -> None:
+def test_every_sampled_tuple_has_the_class(
+    code: str, method: str, values: list[float], seed: int
+) -> None:
     """Each tuple, built from the class's definition, is classified as that class."""
     rng = np.random.default_rng(seed)
     try:
-        pairs = sample_tuples(values, code, 3, rng)
+        pairs = sample_tuples(values, code, 3, rng, method=method)  # type: ignore[arg-type]
     except cs.ImpossibleRequestError:
         return
     assert len(pairs) == len(set(pairs)) == 3

@@ -26,7 +26,8 @@ choice inside ``C_R``. The redraw in step 4 is on the structure only, never on t
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
+from itertools import count
 from typing import Literal
 
 import numpy as np
@@ -51,6 +52,7 @@ M = MisspecificationClass
 _GROUPS = {"1": ("I", "H"), "2": ("I", "R"), "3": ("I", "R", "H")}
 _NEEDS = {"1": ("H",), "2": ("R",), "3": ("R", "H")}
 _MAX_FAILURES = 2000
+_MAX_BATCH = 2**15
 
 
 def swap(pair: IndexPair) -> IndexPair:
@@ -158,6 +160,54 @@ def _draw_one(
     return robot, human
 
 
+def _draw_batch(
+    m: MisspecificationClass,
+    v: npt.NDArray[np.float64],
+    rng: np.random.Generator,
+    tol: float,
+    max_union: int,
+    count: int,
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
+    """``count`` independent draws of the procedure at once: ``(robot, human, kept)`` masks.
+
+    Each row has the distribution of one :func:`_draw_one` (steps 1–3 of the module docstring;
+    ``kept`` is False where step 4 rejects the structure), from a different stream of numbers.
+    """
+    n = v.size
+    rows = np.arange(count)
+    size = rng.integers(_min_union(m), max_union + 1, size=count)
+    position = np.argsort(np.argsort(rng.random((count, n)), axis=1), axis=1)
+    union = position < size[:, None]  # a uniform size-u subset
+    top = np.where(union, v, -np.inf).max(axis=1)
+    is_max = union & (v >= top[:, None] - tol)
+    kept = np.ones(count, dtype=bool)
+    if str(m).startswith("A"):
+        pick = np.argmax(np.where(is_max, rng.random((count, n)), -1.0), axis=1)
+        robot_only = np.zeros((count, n), dtype=bool)
+    else:
+        robot_only = is_max  # every maximiser only in C_R
+        rest = union & ~is_max
+        kept &= rest.any(axis=1)
+        second = np.where(rest, v, -np.inf).max(axis=1)
+        cand = rest & (v >= second[:, None] - tol)
+        pick = np.argmax(np.where(cand, rng.random((count, n)), -1.0), axis=1)
+    both = np.zeros((count, n), dtype=bool)
+    both[rows, pick] = True
+    rest = union & ~both & ~robot_only
+    allowed = _GROUPS[str(m)[1]]
+    group = np.asarray(allowed)[rng.integers(len(allowed), size=(count, n))]
+    both |= rest & (group == "I")
+    robot_only = robot_only | (rest & (group == "R"))
+    human_only = rest & (group == "H")
+    for need in _NEEDS[str(m)[1]]:
+        kept &= (robot_only if need == "R" else human_only).any(axis=1)
+    return both | robot_only, both | human_only, kept
+
+
+def _index_pair(robot: npt.NDArray[np.bool_], human: npt.NDArray[np.bool_]) -> IndexPair:
+    return tuple(np.flatnonzero(robot).tolist()), tuple(np.flatnonzero(human).tolist())
+
+
 def sample_tuples(
     values: npt.ArrayLike,
     code: MisspecificationClass | str,
@@ -168,6 +218,7 @@ def sample_tuples(
     max_union: int | None = None,
     symmetric: bool = False,
     exclude: Sequence[IndexPair] = (),
+    method: Literal["sequential", "vectorised"] = "sequential",
 ) -> list[IndexPair]:
     """Draw ``size`` distinct tuples of one class over a master set (module docstring).
 
@@ -181,6 +232,10 @@ def sample_tuples(
         symmetric: Draw swap-closed halves: ``size/2`` tuples and their swaps, interleaved
             (A1 with A2 swaps are other classes, so this is for A3; ``size`` must be even).
         exclude: Tuples that must not be drawn (e.g. those of an earlier call).
+        method: ``"sequential"`` draws one tuple at a time; ``"vectorised"`` draws many
+            candidates at once with array operations, from the same distribution but a
+            different stream of numbers (so other tuples from the same seed), far faster for
+            thousands of tuples.
 
     Returns:
         ``size`` distinct tuples ``(C_R, C_H)`` of index tuples in master order.
@@ -211,6 +266,8 @@ def sample_tuples(
         isinstance(max_union, bool) or not isinstance(max_union, int | np.integer)
     ):
         raise InvalidTypeError(f"max_union must be an integer or None, got {max_union!r}")
+    if method not in ("sequential", "vectorised"):
+        raise InvalidArgumentError(f"method must be 'sequential' or 'vectorised', got {method!r}")
     if symmetric and (m is not M.A3 or size % 2):
         raise InvalidArgumentError(
             f"symmetric sampling needs class A3 and an even size, got {m} and {size}"
@@ -223,11 +280,44 @@ def sample_tuples(
     if why is not None:
         raise ImpossibleRequestError(f"cannot draw {size} {m} tuples: {why}")
     cap = min(cap, n)
+    if method == "sequential":
+        draws: Iterator[IndexPair | None] = (_draw_one(m, v, rng, tol, cap) for _ in count())
+    else:
+        draws = _vectorised_draws(m, v, rng, tol, cap, size)
+    return _distinct(draws, m, n, size, symmetric=symmetric, exclude=exclude)
+
+
+def _vectorised_draws(
+    m: MisspecificationClass,
+    v: npt.NDArray[np.float64],
+    rng: np.random.Generator,
+    tol: float,
+    cap: int,
+    size: int,
+) -> Iterator[IndexPair | None]:
+    """Draws of the procedure in batches (a fixed schedule of batch sizes: determinism)."""
+    batch = min(max(64, 2 * size + 16), _MAX_BATCH)
+    while True:
+        robot, human, kept = _draw_batch(m, v, rng, tol, cap, batch)
+        for i in range(batch):
+            yield _index_pair(robot[i], human[i]) if kept[i] else None
+
+
+def _distinct(
+    draws: Iterator[IndexPair | None],
+    m: MisspecificationClass,
+    n: int,
+    size: int,
+    *,
+    symmetric: bool,
+    exclude: Sequence[IndexPair],
+) -> list[IndexPair]:
+    """Step 4: the first ``size`` distinct tuples of ``draws`` (with their swaps if symmetric)."""
     seen: set[IndexPair] = set(exclude)
     out: list[IndexPair] = []
     failures = 0
     while len(out) < size:
-        pair = _draw_one(m, v, rng, tol, cap)
+        pair = next(draws)
         new = pair is not None and pair not in seen
         if new and symmetric:
             assert pair is not None
@@ -261,6 +351,7 @@ def sample_class_tuples(
     a3: Literal["independent", "symmetric"] = "independent",
     tol: float = 1e-9,
     max_union: int | None = None,
+    method: Literal["sequential", "vectorised"] = "sequential",
 ) -> dict[MisspecificationClass, list[IndexPair]]:
     """Draw tuples for several classes over one master set, as in the paper's experiment.
 
@@ -268,6 +359,7 @@ def sample_class_tuples(
     (the paper's setting, "precisely symmetric") the A2 tuples are the swaps of the A1 tuples,
     in the same order, and A1 must be among the classes; ``"independent"`` draws A2 like any
     other class. ``a3="symmetric"`` draws A3 in swap-closed halves (SPEC claim C9).
+    ``method`` is :func:`sample_tuples`' (``"vectorised"`` for thousands of tuples).
 
     Returns:
         A dict from class to its list of tuples.
@@ -295,6 +387,7 @@ def sample_class_tuples(
             tol=tol,
             max_union=max_union,
             symmetric=(m is M.A3 and a3 == "symmetric"),
+            method=method,
         )
     if M.A2 in codes and a2 == "mirror":
         out[M.A2] = [swap(p) for p in out[M.A1]]

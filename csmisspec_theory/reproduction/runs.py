@@ -65,8 +65,12 @@ def run_randomized(
     a2: Literal["mirror", "independent"] = "mirror",
     a3: Literal["independent", "symmetric"] = "independent",
     keep_probs: bool = True,
+    method: Literal["sequential", "vectorised"] = "sequential",
 ) -> RandomizedRun:
     """Draw ``per_class`` tuples of each class in each world and evaluate them.
+
+    ``method`` is the sampler's (:func:`~csmisspec_theory.core.sampling.sample_tuples`): the
+    paper run draws sequentially, the large run vectorised.
 
     Worlds are processed in order, each drawing from the same ``rng``, so the whole run is a
     deterministic function of the generator's seed.
@@ -78,7 +82,14 @@ def run_randomized(
     labels: list[list[MisspecificationClass]] = []
     for setup in setups:
         drawn = sample_class_tuples(
-            setup.values, rng, per_class=per_class, classes=classes, a2=a2, a3=a3, tol=TIE_TOL
+            setup.values,
+            rng,
+            per_class=per_class,
+            classes=classes,
+            a2=a2,
+            a3=a3,
+            tol=TIE_TOL,
+            method=method,
         )
         flat = [p for m in drawn for p in drawn[m]]
         lab = [m for m in drawn for _ in drawn[m]]
