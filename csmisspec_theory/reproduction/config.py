@@ -56,8 +56,9 @@ class ReproductionConfig:
         theta_star_index: Index of ``θ*`` in the prior; ``None``: nearest 225° (SPEC §2.4).
         beta: Rationality ``β``.
         tuples_per_class: Tuples of each class per world in the paper run (paper: 6).
-        samples: Tuples of each class in the large run, spread evenly over the worlds (≥ 1000
-            decides C4–C6); 0 skips the large run.
+        samples: Tuples of each class in the large run, spread evenly over the worlds (the
+            default 10,000 decides C4–C6; at 1,000, C6's bootstrap interval still straddles
+            0); 0 skips the large run.
         a2_mode: ``"mirror"``: A2 tuples are the swaps of the A1 tuples (the paper's
             setting); ``"independent"``: drawn on their own.
         a3_mode: How the A3 tuples of the tables and of C4–C6 are drawn: ``"independent"``
@@ -83,7 +84,7 @@ class ReproductionConfig:
         maximum=10**4,
     )
     samples: int = option(
-        1000,
+        10000,
         "Tuples of each class in the large run that decides C4–C6 (0: skip).",
         minimum=0,
         maximum=10**6,

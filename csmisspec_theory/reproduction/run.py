@@ -234,7 +234,13 @@ def _runs(
         large_per_world += 1
     large = (
         run_randomized(
-            setups, config.beta, rng, per_class=large_per_world, keep_probs=False, **modes
+            setups,
+            config.beta,
+            rng,
+            per_class=large_per_world,
+            keep_probs=False,
+            method="vectorised",
+            **modes,
         )
         if large_per_world
         else None
