@@ -15,11 +15,17 @@ Everything is computed in log space. The kernels sum in a fixed, sequential orde
 elements of a set and over the prior grid, so a posterior is the same to the last bit whether it
 is computed alone (:func:`posterior`) or as one row of a batch (:func:`posterior_batch`), and
 however the batch is composed or chunked.
+
+Backends: ``"numpy"`` is the reference and the default; ``"numba"`` (the ``compiled`` extra,
+:mod:`~csmisspec_theory.core.compiled`) runs the same operations in compiled loops over the
+members only and gives the same bits. Pass ``backend=`` or set ``CSMISSPEC_DP_BACKEND=numba``,
+the variable that selects every compiled kernel of the package (:func:`default_backend`).
 """
 
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -49,8 +55,10 @@ from csmisspec_theory.validation import (
 
 __all__ = [
     "ARGMAX_TOL",
+    "BACKENDS",
     "Observation",
     "boltzmann_log_likelihoods",
+    "default_backend",
     "normalise_log_likelihoods",
     "posterior",
     "posterior_batch",
@@ -70,6 +78,26 @@ tolerance, :data:`csmisspec_theory.validation.TIE_TOL`."""
 
 # Bytes of the largest (chunk, K, n) temporary that posterior_batch allocates.
 _CHUNK_BYTES = 2**20
+
+BACKENDS = ("numpy", "numba")
+"""The kernel backends: ``"numpy"`` (the reference) and ``"numba"`` (compiled, the same bits)."""
+
+
+def default_backend() -> str:
+    """The backend of the compiled kernels: ``$CSMISSPEC_DP_BACKEND`` when set, else numpy.
+
+    One choice for every kernel with a compiled twin: the gridworld DP, the correction tube's
+    DP and this module's posterior kernel.
+    """
+    return os.environ.get("CSMISSPEC_DP_BACKEND", "numpy") or "numpy"
+
+
+def _compiled(backend: str | None) -> bool:
+    """Whether ``backend`` (``None``: :func:`default_backend`) is the compiled one."""
+    name = default_backend() if backend is None else backend
+    if name not in BACKENDS:
+        raise InvalidArgumentError(f"backend must be one of {list(BACKENDS)}, got {name!r}")
+    return name == "numba"
 
 
 @dataclass(frozen=True, eq=False)
@@ -236,6 +264,8 @@ def posterior_batch(
     chosen: npt.ArrayLike | Sequence[int],
     prior: Prior,
     beta: float = 1.0,
+    *,
+    backend: str | None = None,
 ) -> BeliefBatch:
     r"""Posteriors for many (choice set, chosen element) cases over one feature matrix.
 
@@ -252,13 +282,17 @@ def posterior_batch(
             must be true.
         prior: The prior (dimension ``d``).
         beta: Rationality, as in :func:`posterior`.
+        backend: A name in :data:`BACKENDS`; ``None``: :func:`default_backend`. It changes the
+            speed, never a bit of the result.
 
     Returns:
         A :class:`BeliefBatch` with ``.probs`` of shape ``(P, K)``.
 
     Raises:
         InvalidArgumentError: For mismatched shapes, an empty set, a chosen row outside its set,
-            non-finite features, a bad ``beta``, or ``β·reward`` beyond the float range.
+            non-finite features, a bad ``beta``, ``β·reward`` beyond the float range, or an
+            unknown backend.
+        MissingExtraError: For ``backend="numba"`` without numba.
         ImpossibleObservationError: With ``beta = inf``, for a case no parameter can explain.
 
     Notes:
@@ -280,7 +314,9 @@ def posterior_batch(
             f"features have {f.shape[1]} columns but the prior's parameters have dimension "
             f"{prior.dim}"
         )
-    return posterior_values_batch(linear_rewards(prior.thetas, f), members, chosen, prior, beta)
+    return posterior_values_batch(
+        linear_rewards(prior.thetas, f), members, chosen, prior, beta, backend=backend
+    )
 
 
 def posterior_values_batch(
@@ -289,6 +325,8 @@ def posterior_values_batch(
     chosen: npt.ArrayLike | Sequence[int],
     prior: Prior,
     beta: float = 1.0,
+    *,
+    backend: str | None = None,
 ) -> BeliefBatch:
     r"""Posteriors for many (choice set, chosen element) cases over one value matrix.
 
@@ -303,6 +341,7 @@ def posterior_values_batch(
         chosen: Chosen columns, shape ``(P,)``, each inside its set.
         prior: The prior (``K`` parameters).
         beta: Rationality, as in :func:`posterior`.
+        backend: As in :func:`posterior_batch`.
 
     Returns:
         A :class:`BeliefBatch` with ``.probs`` of shape ``(P, K)``.
@@ -327,6 +366,7 @@ def posterior_values_batch(
     n = rewards.shape[1]
     m, c = _check_cases(members, chosen, n)
     b = check_beta(beta)
+    name = "numba" if _compiled(backend) else "numpy"
     P, K = m.shape[0], prior.k
     if b == 0.0:
         probs = np.broadcast_to(prior.weights, (P, K)).copy()
@@ -337,12 +377,11 @@ def posterior_values_batch(
     for lo in range(0, P, chunk):
         hi = min(P, lo + chunk)
         if math.isinf(b):
-            lik = _argmax_lik_chunk(x, m[lo:hi], c[lo:hi])
-            out[lo:hi] = _argmax_posterior(lik, prior.weights, lo)
+            lik = _argmax_lik_chunk(x, m[lo:hi], c[lo:hi], name)
+            out[lo:hi] = _argmax_posterior(lik, prior.weights, lo, name)
         else:
-            out[lo:hi] = normalise_log_likelihoods(
-                boltzmann_log_likelihoods(x, m[lo:hi], c[lo:hi]), prior.weights
-            )
+            loglik = boltzmann_log_likelihoods(x, m[lo:hi], c[lo:hi], backend=name)
+            out[lo:hi] = normalise_log_likelihoods(loglik, prior.weights, backend=name)
     return BeliefBatch(readonly(out), prior.thetas)
 
 
@@ -398,13 +437,19 @@ def scaled_values(rewards: FloatArray, beta: float) -> FloatArray:
     return x
 
 
-def boltzmann_log_likelihoods(x: FloatArray, members: BoolArray, chosen: IntArray) -> FloatArray:
+def boltzmann_log_likelihoods(
+    x: FloatArray, members: BoolArray, chosen: IntArray, *, backend: str | None = None
+) -> FloatArray:
     """Log-likelihoods ``log P(c_p | θ_k, C_p)``, ``(P, K)``, from ``x = β·U`` (log-sum-exp).
 
     The paper's Eq. 1 for cases given as membership masks ``(P, n)`` and chosen columns
     ``(P,)``, in the fixed summation order of every posterior of the package (a robot model
-    built on it gives the same bits).
+    built on it gives the same bits, with either backend: :func:`posterior_batch`).
     """
+    if _compiled(backend):
+        from csmisspec_theory.core import compiled
+
+        return compiled.boltzmann_log_likelihoods(x, members, chosen)
     masked = np.where(members[:, None, :], x[None, :, :], -np.inf)  # (p, K, n)
     top = masked.max(axis=2)  # (p, K), finite: every set is non-empty
     with np.errstate(under="ignore"):
@@ -415,11 +460,17 @@ def boltzmann_log_likelihoods(x: FloatArray, members: BoolArray, chosen: IntArra
     return loglik
 
 
-def normalise_log_likelihoods(loglik: FloatArray, weights: FloatArray) -> FloatArray:
+def normalise_log_likelihoods(
+    loglik: FloatArray, weights: FloatArray, *, backend: str | None = None
+) -> FloatArray:
     """Posterior rows ``B_k ∝ p_k exp(loglik_k)`` of log-likelihoods ``(P, K)``, in log space."""
     with np.errstate(under="ignore"):
         with np.errstate(divide="ignore"):
             logw = np.where(weights > 0, np.log(np.where(weights > 0, weights, 1.0)), -np.inf)
+        if _compiled(backend):
+            from csmisspec_theory.core import compiled
+
+            return compiled.normalise_log_likelihoods(loglik, logw)
         lp = loglik + logw[None, :]
         lp_top = lp.max(axis=1, keepdims=True)
         unnorm = np.exp(lp - lp_top)
@@ -427,8 +478,14 @@ def normalise_log_likelihoods(loglik: FloatArray, weights: FloatArray) -> FloatA
     return probs
 
 
-def _argmax_lik_chunk(rewards: FloatArray, members: BoolArray, chosen: IntArray) -> FloatArray:
+def _argmax_lik_chunk(
+    rewards: FloatArray, members: BoolArray, chosen: IntArray, backend: str | None = None
+) -> FloatArray:
     """Likelihoods for ``beta = +inf``: ``1/m`` over the ``m`` maximisers, else 0, ``(p, K)``."""
+    if _compiled(backend):
+        from csmisspec_theory.core import compiled
+
+        return compiled.argmax_likelihoods(rewards, members, chosen, ARGMAX_TOL)
     masked = np.where(members[:, None, :], rewards[None, :, :], -np.inf)  # (p, K, n)
     top = masked.max(axis=2)
     is_max = members[:, None, :] & (rewards[None, :, :] >= top[:, :, None] - ARGMAX_TOL)
@@ -439,16 +496,23 @@ def _argmax_lik_chunk(rewards: FloatArray, members: BoolArray, chosen: IntArray)
     return lik
 
 
-def _argmax_posterior(lik: FloatArray, weights: FloatArray, offset: int) -> FloatArray:
+def _argmax_posterior(
+    lik: FloatArray, weights: FloatArray, offset: int, backend: str | None = None
+) -> FloatArray:
     """Normalise ``lik · p_k`` per row; a row with no mass is an impossible observation."""
-    unnorm = lik * weights[None, :]
-    total = row_sum(unnorm)
+    if _compiled(backend):
+        from csmisspec_theory.core import compiled
+
+        probs, total = compiled.normalise_likelihoods(lik, weights)  # the same bits
+    else:
+        unnorm = lik * weights[None, :]
+        total = row_sum(unnorm)
+        with np.errstate(under="ignore", divide="ignore", invalid="ignore"):
+            probs = unnorm / total[:, None]  # a row of total 0 is refused below
     if np.any(total <= 0):
         bad = offset + int(np.flatnonzero(total <= 0)[0])
         raise ImpossibleObservationError(
             f"case {bad}: with beta = inf the chosen element maximises the reward of no "
             "parameter with prior mass, so the observation is impossible under the model"
         )
-    with np.errstate(under="ignore"):
-        probs: FloatArray = unnorm / total[:, None]
     return probs

@@ -14,7 +14,6 @@ taking at each step the first action (order N, NE, E, SE, S, SW, W, NW) whose va
 
 from __future__ import annotations
 
-import os
 import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -23,6 +22,7 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import Prior, linear_rewards
+from csmisspec_theory.core.inference import default_backend
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.validation import TIE_TOL
 from csmisspec_theory.worlds.gridworld.trajectories import Trajectory, trajectory_from_states
@@ -173,7 +173,8 @@ A backend fills the value tables in place (see ``_numpy_dp``); the rollout and i
 stay shared, so every backend gives the same trajectories. ``"numpy"`` is the reference and the
 default; ``"numba"`` (the ``compiled`` extra, :mod:`~csmisspec_theory.worlds.gridworld.compiled`)
 registers itself on first use. The default of :func:`planner_for` is the environment variable
-``CSMISSPEC_DP_BACKEND`` when set.
+``CSMISSPEC_DP_BACKEND`` when set (:func:`default_backend`, the one choice of every compiled
+kernel: this DP, the correction tube's DP and the posterior kernel).
 """
 
 
@@ -192,11 +193,6 @@ def _backend(name: str) -> tuple[DPBackend, RolloutBackend]:
             f"backend must be one of {sorted({*DP_BACKENDS, 'numba'})}, got {name!r}"
         )
     return DP_BACKENDS[name], _ROLLOUTS.get(name, _rollout)
-
-
-def default_backend() -> str:
-    """The DP backend planners use unless told otherwise: ``$CSMISSPEC_DP_BACKEND`` or numpy."""
-    return os.environ.get("CSMISSPEC_DP_BACKEND", "numpy") or "numpy"
 
 
 def _rollout(
