@@ -36,6 +36,7 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import BeliefBatch, Prior, linear_rewards
 from csmisspec_theory.core.choices import MisspecificationClass
+from csmisspec_theory.core.inference import BACKENDS, default_backend
 from csmisspec_theory.core.masks import MaskClassification, classification_from_parts
 from csmisspec_theory.core.pipeline import measure
 from csmisspec_theory.core.results import EvaluationBatch
@@ -167,12 +168,25 @@ def _logsumexp(x: FloatArray, axis: int) -> FloatArray:
         return np.where(total > 0, safe + np.log(np.where(total > 0, total, 1.0)), -np.inf)
 
 
-def _forward(tube: Tube, thetas: FloatArray, beta: float, *, use_max: bool) -> FloatArray:
-    """The DP over the time-expanded graph: ``(M,)`` log-partitions (or max returns)."""
+def _forward(
+    tube: Tube, thetas: FloatArray, beta: float, *, use_max: bool, backend: str | None = None
+) -> FloatArray:
+    """The DP over the time-expanded graph: ``(M,)`` log-partitions (or max returns).
+
+    ``backend`` (``None``: ``$CSMISSPEC_DP_BACKEND`` or numpy): ``"numba"`` runs the compiled
+    twin, :func:`~csmisspec_theory.worlds.gridworld.compiled.tube_forward`.
+    """
     w = tube.world
     table = pred_table(w)
     goal, start = w.state_index(w.goal), w.state_index(w.start)
     reward = beta * linear_rewards(thetas, w.features.reshape(-1, 3))  # (M, S)
+    name = default_backend() if backend is None else backend
+    if name not in BACKENDS:
+        raise InvalidArgumentError(f"backend must be one of {list(BACKENDS)}, got {name!r}")
+    if name == "numba":
+        from csmisspec_theory.worlds.gridworld.compiled import tube_forward
+
+        return tube_forward(table, tube.allowed, reward, goal, start, use_max=use_max)
     m = thetas.shape[0]
     alpha = np.full((m, w.n_states + 1), -np.inf)
     alpha[:, start] = 0.0
@@ -197,15 +211,19 @@ def _thetas(tube: object, thetas: npt.ArrayLike) -> tuple[Tube, FloatArray]:
     return tube, check_thetas(thetas, "thetas")
 
 
-def log_partition(tube: Tube, thetas: npt.ArrayLike, beta: float = 1.0) -> FloatArray:
+def log_partition(
+    tube: Tube, thetas: npt.ArrayLike, beta: float = 1.0, *, backend: str | None = None
+) -> FloatArray:
     r"""``log Σ_{ξ∈tube} exp(β θ·φ(ξ))`` for every row of ``thetas`` ``(M, 3)``, exactly.
 
     A log-sum-exp DP over the time-expanded graph restricted to the tube: ``O(H · S · 9 · M)``,
-    whatever the number of members (which grows exponentially with the horizon).
+    whatever the number of members (which grows exponentially with the horizon). With
+    ``backend="numba"`` (or ``CSMISSPEC_DP_BACKEND=numba``; the ``compiled`` extra) the DP is
+    compiled, equal to the numpy reference within a few units in the last place.
 
     Raises:
         InvalidArgumentError: For bad ``thetas`` or ``beta`` (``β = inf`` is the max DP:
-            use :func:`tube_max`).
+            use :func:`tube_max`), or an unknown backend.
 
     Examples:
         >>> import numpy as np
@@ -219,13 +237,16 @@ def log_partition(tube: Tube, thetas: npt.ArrayLike, beta: float = 1.0) -> Float
     b = check_beta(beta)
     if math.isinf(b):
         raise InvalidArgumentError("beta = inf has no log-partition; use tube_max")
-    return _forward(tb, th, b, use_max=False)
+    return _forward(tb, th, b, use_max=False, backend=backend)
 
 
-def tube_max(tube: Tube, thetas: npt.ArrayLike) -> FloatArray:
-    """The best return ``max_{ξ∈tube} θ·φ(ξ)`` for every row of ``thetas`` (the max DP)."""
+def tube_max(tube: Tube, thetas: npt.ArrayLike, *, backend: str | None = None) -> FloatArray:
+    """The best return ``max_{ξ∈tube} θ·φ(ξ)`` for every row of ``thetas`` (the max DP).
+
+    ``backend`` as in :func:`log_partition`; the compiled max DP gives the same numbers.
+    """
     tb, th = _thetas(tube, thetas)
-    return _forward(tb, th, 1.0, use_max=True)
+    return _forward(tb, th, 1.0, use_max=True, backend=backend)
 
 
 def tube_optimum(tube: Tube, theta: npt.ArrayLike) -> Trajectory:
