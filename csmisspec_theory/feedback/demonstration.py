@@ -29,7 +29,7 @@ from csmisspec_theory.core.beliefs import Prior, linear_rewards
 from csmisspec_theory.core.choices import classify
 from csmisspec_theory.core.pipeline import ChoiceProblem, evaluate
 from csmisspec_theory.core.results import EvaluationBatch, PairEvaluation
-from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
+from csmisspec_theory.errors import CsMisspecError, InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
 from csmisspec_theory.models import BoltzmannRobot, GivenChoices, OptimalHuman
 from csmisspec_theory.validation import TIE_TOL, as_sequence, check_pair_masks
@@ -48,6 +48,7 @@ __all__ = [
 ]
 
 FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
 IntArray = npt.NDArray[np.intp]
 
 EVALUATION_TOL = TIE_TOL
@@ -165,24 +166,65 @@ def evaluate_pairs(
     """
     w, t_star, pr = _check_common(world, theta_star, prior)
     items = _master_items(master)
-    n = len(items)
-    robot_rows: list[IntArray] = []
-    human_rows: list[IntArray] = []
-    for p, pair in enumerate(as_sequence(pairs, "pairs")):
-        if isinstance(pair, str | bytes) or not isinstance(pair, Sequence) or len(pair) != 2:
-            raise InvalidTypeError(f"pairs[{p}] must be a (robot, human) pair, got {pair!r}")
-        robot_rows.append(_rows(pair[0], n, f"pairs[{p}] robot set"))
-        human_rows.append(_rows(pair[1], n, f"pairs[{p}] human set"))
-    count = len(robot_rows)
-    if count == 0:
+    robot, human = _pair_masks(as_sequence(pairs, "pairs"), len(items))
+    if robot.shape[0] == 0:
         return []
-    robot = np.zeros((count, n), dtype=bool)
-    human = np.zeros((count, n), dtype=bool)
-    for p in range(count):
-        robot[p, robot_rows[p]] = True
-        human[p, human_rows[p]] = True
     problem = demonstration_problem(w, items, pr, t_star, chunk_size=chunk_size)
     return evaluate_paper_setting(problem, robot, human, beta, keep_probs=True).objects(items)
+
+
+def _pair_masks(pairs: Sequence[Any], n: int) -> tuple[BoolArray, BoolArray]:
+    """``(P, n)`` robot and human masks of :func:`evaluate_pairs`' pairs.
+
+    A side given as a boolean mask of shape ``(n,)`` is taken as is (no Python work per
+    element) and checked for emptiness afterwards, for all pairs at once; any other side is
+    parsed by :func:`_rows`. The error raised is the one met first when checking every side in
+    order, robot before human, as if each were parsed alone.
+    """
+    robot: list[BoolArray] = []
+    human: list[BoolArray] = []
+    try:
+        for p, pair in enumerate(pairs):
+            ordered = type(pair) is tuple or (
+                isinstance(pair, Sequence) and not isinstance(pair, str | bytes)
+            )
+            if not ordered or len(pair) != 2:
+                raise InvalidTypeError(f"pairs[{p}] must be a (robot, human) pair, got {pair!r}")
+            robot.append(_side_mask(pair[0], n, f"pairs[{p}] robot set"))
+            human.append(_side_mask(pair[1], n, f"pairs[{p}] human set"))
+    except CsMisspecError:
+        _refuse_empty(robot, human, n)  # an empty mask met before the error comes first
+        raise
+    return _refuse_empty(robot, human, n)
+
+
+def _side_mask(spec: object, n: int, where: str) -> BoolArray:
+    """One side of a pair as a mask: a ``(n,)`` boolean array as is, else through :func:`_rows`."""
+    if type(spec) is np.ndarray and spec.dtype == np.bool_ and spec.shape == (n,):
+        return spec
+    mask = np.zeros(n, dtype=bool)
+    mask[_rows(spec, n, where)] = True
+    return mask
+
+
+def _refuse_empty(
+    robot: list[BoolArray], human: list[BoolArray], n: int
+) -> tuple[BoolArray, BoolArray]:
+    """The stacked masks, refusing the first empty set (robot before human, pair by pair)."""
+    masks = (
+        np.array(robot, dtype=bool).reshape(len(robot), n),
+        np.array(human, dtype=bool).reshape(len(human), n),
+    )
+    empty = [np.flatnonzero(~m.any(axis=1)) for m in masks]
+    # Order of the checks: pair p's robot side is check 2p, its human side check 2p + 1.
+    order = [2 * int(e[0]) + side for side, e in enumerate(empty) if e.size]
+    if order:
+        p, side = divmod(min(order), 2)
+        raise InvalidArgumentError(
+            f"pairs[{p}] {('robot', 'human')[side]} set is empty; a choice set needs at least "
+            "one element"
+        )
+    return masks
 
 
 def _master_items(master: Sequence[Trajectory]) -> list[Trajectory]:
