@@ -280,7 +280,7 @@ def classification_from_parts(
 SUBSET_PAIRS_MAX_N = 12
 """Largest master set :func:`classify_subset_pairs` enumerates (``(2¹² − 1)²`` ≈ 16.8 M pairs)."""
 
-_CHUNK_PAIRS = 2**21
+_CHUNK_PAIRS = 2**18
 """Pairs classified at once by :func:`classify_subset_pairs` (bounds its working memory)."""
 
 
@@ -328,13 +328,11 @@ def classify_subset_pairs(values: npt.ArrayLike, *, tol: float = 0.0) -> MaskCla
         "v_star": np.empty(k * k, dtype=np.float64),
     }
     rows = max(1, _CHUNK_PAIRS // k)
-    human = np.arange(1, k + 1, dtype=np.int32)[None, :]
+    human = np.arange(1, k + 1, dtype=np.int16)[None, :]
     for lo in range(0, k, rows):
-        robot = np.arange(lo + 1, min(lo + rows, k) + 1, dtype=np.int32)[:, None]
-        part = tables.classify(robot, human)
-        span = slice(lo * k, lo * k + part.code.shape[0])
-        for name, array in out.items():
-            array[span] = getattr(part, name)
+        robot = np.arange(lo + 1, min(lo + rows, k) + 1, dtype=np.int16)[:, None]
+        span = slice(lo * k, (lo + robot.shape[0]) * k)
+        tables.classify_into(robot, human, {name: array[span] for name, array in out.items()})
     return MaskClassification(**out)
 
 
@@ -343,9 +341,9 @@ class _SubsetTables:
     """Per-subset lookup tables of :func:`classify_subset_pairs` (index: a set's bit code)."""
 
     n: int
-    tied: npt.NDArray[np.int32]  # (2ⁿ·n,): members of union u tied with element e, at u·n + e
+    tied: npt.NDArray[np.int16]  # (2ⁿ·n,): members of union u tied with element e, at u·n + e
     top: npt.NDArray[np.intp]  # (2ⁿ,): an element of highest value in the set
-    top_class: npt.NDArray[np.int32]  # (2ⁿ,): the members of the set's top tie class
+    top_class: npt.NDArray[np.int16]  # (2ⁿ,): the members of the set's top tie class
     v_star: npt.NDArray[np.float64]  # (2ⁿ,): the set's highest value
     lowest: npt.NDArray[np.intp]  # (2ⁿ,): the set's lowest member
 
@@ -356,7 +354,7 @@ class _SubsetTables:
         bits = ((codes[:, None] >> np.arange(n)) & 1).astype(bool)
         level = _mask_tie_classes(v, bits | ~bits.any(axis=1, keepdims=True), tol)
         same = (level[:, :, None] == level[:, None, :]) & bits[:, None, :]
-        tied = (same * (1 << np.arange(n))).sum(axis=2).astype(np.int32)
+        tied = (same * (1 << np.arange(n))).sum(axis=2).astype(np.int16)
         masked = np.where(bits, v[None, :], -np.inf)
         top = np.argmax(masked, axis=1)
         return cls(
@@ -368,30 +366,39 @@ class _SubsetTables:
             lowest=np.argmax(bits, axis=1).astype(np.intp),
         )
 
-    def classify(
-        self, robot: npt.NDArray[np.int32], human: npt.NDArray[np.int32]
-    ) -> MaskClassification:
-        """Classify the pairs of bit codes ``robot`` ``(R, 1)`` × ``human`` ``(1, H)``."""
+    def classify_into(
+        self,
+        robot: npt.NDArray[np.int16],
+        human: npt.NDArray[np.int16],
+        out: dict[str, npt.NDArray[np.generic]],
+    ) -> None:
+        """Classify the pairs of bit codes ``robot`` ``(R, 1)`` × ``human`` ``(1, H)`` into ``out``.
+
+        ``out`` holds the flat ``(R·H,)`` slices of the :class:`MaskClassification` fields.
+        """
         r, h = robot, human
         union = r | h
-        cand = h & self.tied[union * self.n + self.top[h]]  # C_H's top tie class in the union
-        pref = cand & r
+        cand = h & self.tied[union.astype(np.int32) * self.n + self.top[h]]
+        pref = cand & r  # C_H's top tie class (within the union), inside C_R
         choice = self.lowest[np.where(pref != 0, pref, cand)]
         attains = self.top_class[union]
         in_both, in_robot = attains & r & h, attains & r & ~h
         both, robot_only = in_both != 0, in_robot != 0
-        optimum = np.where(both, 0, np.where(robot_only, 1, 2))
+        optimum = np.where(both, 0, np.where(robot_only, 1, 2)).astype(np.int8)
         best = self.lowest[np.where(both, in_both, np.where(robot_only, in_robot, attains & ~r))]
         r_extra, h_extra = (r & ~h) != 0, (h & ~r) != 0
         rel = np.where(
             r == h, 0, np.where(~r_extra, 1, np.where(~h_extra, 2, np.where((r & h) != 0, 3, 4)))
-        )
-        inside = ((r >> choice) & 1).astype(bool)
-        return classification_from_parts(
-            inside.ravel(),
-            rel.ravel(),
-            optimum.ravel(),
-            choice.ravel(),
-            best.ravel(),
-            self.v_star[union].ravel(),
-        )
+        ).astype(np.int8)
+        inside = ((r >> choice) & 1).astype(np.int8)
+        code = _FLAT_CODES[(inside * len(Relation) + rel) * len(Location) + optimum]
+        if np.any(code < 0):  # pragma: no cover - the definitions exclude it (B1, disjoint)
+            raise AssertionError("a subset pair with no class")
+        for name, value in (("code", code), ("human_choice", choice), ("relation", rel),
+                            ("optimum", optimum), ("best", best),
+                            ("v_star", self.v_star[union])):  # fmt: skip
+            out[name][...] = value.ravel()
+
+
+_FLAT_CODES = _CODE_TABLE.reshape(-1)
+"""``_CODE_TABLE`` flattened: the code of (inside, relation, optimum) at one integer index."""

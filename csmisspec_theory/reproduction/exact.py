@@ -102,10 +102,9 @@ def exact_enumeration(setup: WorldSetup, beta: float, n: int) -> ExactSummary:
     names = [str(c) for c in (*PAPER_CLASSES, M.EXACT)]
     where = {c: code == M(c).int_code for c in names}
     ok = code != M.DETECTABLE.int_code
-    dh, reg = _pair_measures(sub, beta, choice, ok)
+    dh, reg, worst = _pair_measures(sub, beta, choice, ok)
     dh_sym, reg_sym = _Swapped(dh, where), _Swapped(reg, where)
     codes = np.arange(1, k + 1)
-    worst = ok & _worst_codes(sub.values, codes[:, None], choice)
     single = np.broadcast_to(_popcount(codes)[None, :] == 1, (k, k))
     counts = {c: int(np.count_nonzero(where[c])) for c in names}
     return ExactSummary(
@@ -131,24 +130,41 @@ def exact_enumeration(setup: WorldSetup, beta: float, n: int) -> ExactSummary:
 
 def _pair_measures(
     sub: WorldSetup, beta: float, choice: npt.NDArray[np.intp], ok: npt.NDArray[np.bool_]
-) -> tuple[FloatArray, FloatArray]:
-    """``ΔH`` and regret of every pair ``[r, h]`` (NaN where DETECTABLE), from per-case tables."""
+) -> tuple[FloatArray, FloatArray, npt.NDArray[np.bool_]]:
+    """``ΔH``, regret (NaN where DETECTABLE) and claim C7's worst-choice flag of every pair.
+
+    All three come from per-case tables indexed by (set, chosen element): the case's entropy
+    and plan return, and whether the chosen element is strictly the worst of a robot set of at
+    least two (:func:`worst_in_robot_set`). Rows are processed in blocks that stay in cache.
+    """
     n = sub.problem.size
     k = 2**n - 1
     bits = ((np.arange(1, k + 1)[:, None] >> np.arange(n)) & 1).astype(bool)
     case_set, case_chosen = np.nonzero(bits)  # row-major: set by set, members in order
-    case_at = np.zeros(k * n, dtype=np.int32)  # case of (set row s, element e) at s·n + e
+    case_at = np.zeros(k * n, dtype=np.intp)  # case of (set row s, element e) at s·n + e
     case_at[case_set * n + case_chosen] = np.arange(case_set.size)
     ent, ret = case_measures(
         sub.problem, bits[case_set], case_chosen, robot_model=BoltzmannRobot(beta)
     )
-    rows = np.arange(k, dtype=np.int32) * n
-    pick = choice.astype(np.int32)
-    human_case = case_at[rows[None, :] + pick]
-    robot_case = case_at[rows[:, None] + pick]  # a DETECTABLE pair's is junk, masked below
-    dh = np.where(ok, ent[human_case] - ent[robot_case], np.nan)
-    reg = np.where(ok, ret[human_case] - ret[robot_case], np.nan)
-    return dh, reg
+    worst_case = np.zeros(k * n, dtype=bool)
+    worst_case[case_set * n + case_chosen] = worst_in_robot_set(
+        sub.values, bits[case_set], case_chosen
+    )
+    dh, reg = np.empty((k, k)), np.empty((k, k))
+    worst = np.empty((k, k), dtype=bool)
+    human_rows = np.arange(k)[None, :] * n
+    step = max(1, 2**18 // k)
+    for lo in range(0, k, step):
+        span = slice(lo, min(lo + step, k))
+        pick = choice[span]
+        robot_at = np.arange(span.start, span.stop)[:, None] * n + pick
+        human_case = case_at[human_rows + pick]
+        robot_case = case_at[robot_at]  # a DETECTABLE pair's is junk, masked below
+        keep = ok[span]
+        dh[span] = np.where(keep, ent[human_case] - ent[robot_case], np.nan)
+        reg[span] = np.where(keep, ret[human_case] - ret[robot_case], np.nan)
+        worst[span] = keep & worst_case[robot_at]
+    return dh, reg, worst
 
 
 class _Swapped:
@@ -206,19 +222,6 @@ def _popcount(codes: npt.NDArray[np.int64]) -> npt.NDArray[np.int64]:
     bits = (codes[:, None] >> np.arange(SUBSET_PAIRS_MAX_N)) & 1
     out: npt.NDArray[np.int64] = bits.sum(axis=1)
     return out
-
-
-def _worst_codes(
-    values: FloatArray, robot: npt.NDArray[np.int64], choice: npt.NDArray[np.intp]
-) -> npt.NDArray[np.bool_]:
-    """:func:`worst_in_robot_set` for robot sets given as bit codes (broadcast with ``choice``)."""
-    n = values.size
-    codes = np.arange(2**n)
-    members = ((codes[:, None] >> np.arange(n)) & 1).astype(bool)
-    lowest = np.where(members, values[None, :], np.inf).min(axis=1)  # +inf for the empty set
-    others = robot & ~(1 << choice)
-    flags: npt.NDArray[np.bool_] = (others != 0) & (values[choice] < lowest[others] - TIE_TOL)
-    return flags
 
 
 def worst_in_robot_set(
