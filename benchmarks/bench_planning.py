@@ -2,7 +2,9 @@
 
 Run: .venv/bin/python benchmarks/bench_planning.py
 Prints time per θ of the batched DP for M = 72, 720 and 7,200, pymdptoolbox (one θ at a time,
-the same world and rewards, checked to give the same optimal values), and the master-set time.
+the same world and rewards, checked to give the same optimal values), the numba backend (per θ,
+and its first call with an empty numba cache and with the cache of a previous process), and
+the master-set time.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from collections.abc import Callable
 
 import numpy as np
 import numpy.typing as npt
+from bench_evaluation import compile_times
 
 from csmisspec_theory.core.beliefs import linear_rewards
 from csmisspec_theory.worlds.gridworld import (
@@ -26,6 +29,8 @@ from csmisspec_theory.worlds.gridworld import (
     optimal_values,
     paper_gridworlds,
 )
+
+PLANNER_SETUP = "world, thetas = cs.paper_gridworlds()[0], cs.circle_prior().thetas"
 
 
 def best_of(fn: Callable[[], object], repeat: int = 3) -> float:
@@ -61,20 +66,18 @@ def compiled_against(world: Gridworld, thetas: npt.NDArray[np.float64], baseline
     from csmisspec_theory.worlds.gridworld.planning import GridworldPlanner
 
     planner = GridworldPlanner(world, backend="numba")
-    start = time.perf_counter()
     planner.trajectories(thetas[:2])  # first call: compile (or load the on-disk cache)
-    first = time.perf_counter() - start
     seconds = best_of(lambda: planner.trajectories(thetas))
     dp_only = best_of(lambda: [planner.solve(thetas[i : i + 163]) for i in range(0, 7200, 163)])
     reference = GridworldPlanner(world, backend="numpy")
     same = planner.trajectories(thetas) == reference.trajectories(thetas)
     print(
-        f"numba backend: first call {first:.2f} s (compile or cache load); "
-        f"DP + rollout {seconds / len(thetas) * 1e6:.1f} us per theta, DP alone "
+        f"numba backend: DP + rollout {seconds / len(thetas) * 1e6:.1f} us per theta, DP alone "
         f"{dp_only / len(thetas) * 1e6:.1f} us per theta; "
         f"{baseline / (seconds / len(thetas)):.0f}x pymdptoolbox; "
         f"same trajectories as numpy: {same}"
     )
+    compile_times(PLANNER_SETUP, "cs.optimal_trajectories(world, thetas)")
 
 
 def main() -> None:
