@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import functools
 import json
+import math
 import os
 import subprocess
 import sys
@@ -26,7 +27,8 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.core.beliefs import Prior
+from csmisspec_theory.core.beliefs import Prior, linear_rewards
+from csmisspec_theory.core.inference import posterior_values_batch
 from csmisspec_theory.errors import MissingExtraError
 from csmisspec_theory.feedback import evaluate_masks, evaluate_pairs
 from csmisspec_theory.worlds.gridworld import (
@@ -167,6 +169,33 @@ def time_backend(
     )
 
 
+def posterior_line(
+    master: list[Trajectory],
+    pairs: list[tuple[BoolArray, BoolArray]],
+    theta_star: npt.NDArray[np.float64],
+    prior: Prior,
+) -> str:
+    """The posterior kernel alone: ``B_R`` of every pair (its set, the human's best choice)."""
+    values = np.array([t.return_under(theta_star) for t in master])
+    robot = np.array([r for r, _ in pairs])
+    chosen = np.array([np.flatnonzero(h)[np.argmax(values[h])] for _, h in pairs])
+    u = linear_rewards(prior.thetas, np.stack([t.features for t in master]))
+    parts = []
+    for beta in (1.0, math.inf):
+        times = {}
+        for backend in ("numpy", "numba"):
+            run = functools.partial(
+                posterior_values_batch, u, robot, chosen, prior, beta, backend=backend
+            )
+            try:
+                run()
+            except MissingExtraError:
+                continue
+            times[backend] = best_of(run) / len(pairs) * 1e6
+        parts.append(f"beta = {beta}: " + ", ".join(f"{b} {t:.2f} us" for b, t in times.items()))
+    return f"posterior kernel per case (K = {prior.k}): " + "; ".join(parts)
+
+
 def main() -> None:
     world = paper_gridworlds()[0]
     prior = circle_prior()
@@ -179,6 +208,8 @@ def main() -> None:
             os.environ["CSMISSPEC_DP_BACKEND"] = backend
             print(f"  {backend:5s}: {time_backend(world, master, pairs, theta_star, prior)}")
         os.environ.pop("CSMISSPEC_DP_BACKEND")
+        if k == prior.k:  # the master of the prior itself: every human choice is possible
+            print(f"  {posterior_line(master, pairs, theta_star, prior)}")
     print("compiled kernels (the DP, the rollout and the posterior kernel, numba):")
     compile_times(EVALUATION_SETUP, EVALUATION_CALL)
 
