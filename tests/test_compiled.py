@@ -186,7 +186,7 @@ def test_without_numba_the_compiled_backend_names_the_extra(
     monkeypatch.delattr(csmisspec_theory.core, "compiled", raising=False)
     with pytest.raises(MissingExtraError, match=r"csmisspec-theory\[compiled\]"):
         posterior_values_batch([[0.0]], [[True]], [0], Prior([[1.0]]), backend="numba")
-    # the default stays numpy: nothing compiled is needed
+    monkeypatch.delenv("CSMISSPEC_DP_BACKEND", raising=False)  # the default: numpy, no numba
     assert posterior_values_batch([[0.0]], [[True]], [0], Prior([[1.0]])).probs.tolist() == [[1.0]]
 
 

@@ -20,7 +20,7 @@ import numpy.typing as npt
 
 from csmisspec_theory.errors import require
 
-require("numba", "compiled", "the compiled posterior kernel")
+require("numba", "compiled", "the compiled posterior kernels")
 
 import numba  # noqa: E402
 
