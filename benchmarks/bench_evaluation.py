@@ -5,11 +5,12 @@ Tuples are drawn from the master set of K = 72 (paper setting), K = 720 and K = 
 with C_H a random subset and C_R a random subset that contains the human's choice. Each
 backend (``CSMISSPEC_DP_BACKEND``: numpy, the reference, or numba, compiled: the DP and the
 posterior kernel) is timed in one run, best of 3, for the object path (``evaluate_pairs``:
-masks in, one ``PairEvaluation`` per pair out, with the share of building those objects) and
-the array path (``evaluate_masks``). Then the compiled kernels' first-call time: a fresh
-process with an empty numba cache (``NUMBA_CACHE_DIR``), then a second process that loads the
-cache, and the cache hits and misses the second one counted (misses 0: nothing compiled). The
-other benchmarks reuse :func:`compile_times` for their own kernels.
+masks in, a sequence of one ``PairEvaluation`` per pair out, each built on first access, with
+the extra time of looking at every one of them) and the array path (``evaluate_masks``).
+Then the compiled kernels' first-call time: a fresh process with an empty numba cache
+(``NUMBA_CACHE_DIR``), then a second process that loads the cache, and the cache hits and
+misses the second one counted (misses 0: nothing compiled). The other benchmarks reuse
+:func:`compile_times` for their own kernels.
 """
 
 from __future__ import annotations
@@ -156,16 +157,17 @@ def time_backend(
     human = np.array([h for _, h in pairs])
     objects = best_of(functools.partial(evaluate_pairs, world, master, pairs, theta_star, prior))
     kept = evaluate_masks(world, master, robot, human, theta_star, prior)
-    building = best_of(functools.partial(kept.objects, master))
+    # The objects are built on first access: the cost of looking at every one of them.
+    building = best_of(lambda: list(kept.objects(master)))
     arrays = best_of(
         functools.partial(
             evaluate_masks, world, master, robot, human, theta_star, prior, keep_probs=False
         )
     )
     return (
-        f"evaluate_pairs (objects) {len(pairs) / objects:9,.0f} pairs/s ({objects:.3f} s, of "
-        f"which building the PairEvaluation objects {building:.3f} s); evaluate_masks (arrays) "
-        f"{len(pairs) / arrays:9,.0f} pairs/s"
+        f"evaluate_pairs (objects) {len(pairs) / objects:9,.0f} pairs/s ({objects:.3f} s; "
+        f"touching every PairEvaluation, built on first access, adds {building:.3f} s); "
+        f"evaluate_masks (arrays) {len(pairs) / arrays:9,.0f} pairs/s"
     )
 
 

@@ -50,7 +50,7 @@ from csmisspec_theory.core.measures import (
     true_return,
 )
 from csmisspec_theory.core.pipeline import ChoiceProblem, HumanModel, RobotModel, evaluate, measure
-from csmisspec_theory.core.results import EvaluationBatch, PairEvaluation
+from csmisspec_theory.core.results import EvaluationBatch, PairEvaluation, PairEvaluations
 from csmisspec_theory.core.sampling import (
     enumerate_pairs,
     sample_class_tuples,
@@ -206,6 +206,7 @@ __all__ = [
     "Observation",
     "OptimalHuman",
     "PairEvaluation",
+    "PairEvaluations",
     "Planner",
     "Prior",
     "Relation",

@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -20,7 +20,7 @@ from csmisspec_theory.core.choices import (
 from csmisspec_theory.core.masks import MaskClassification
 from csmisspec_theory.errors import InvalidArgumentError, require
 
-__all__ = ["EvaluationBatch", "PairEvaluation"]
+__all__ = ["EvaluationBatch", "PairEvaluation", "PairEvaluations"]
 
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
@@ -143,34 +143,79 @@ class EvaluationBatch:
                 columns[f"mean_{side}_{j}"] = means[:, j]
         return pd.DataFrame(columns)
 
-    def objects(self, master: Sequence[Any]) -> list[PairEvaluation]:
-        """One :class:`PairEvaluation` per tuple (needs the kept beliefs)."""
-        if self.probs_h.shape[0] != len(self):
+    def objects(self, master: Sequence[Any]) -> PairEvaluations:
+        """One :class:`PairEvaluation` per tuple, as a sequence that builds each on first use.
+
+        Needs the kept beliefs (``keep_probs=True``). See :class:`PairEvaluations`.
+        """
+        return PairEvaluations(self, master)
+
+
+class PairEvaluations(Sequence["PairEvaluation"]):
+    """The per-tuple :class:`PairEvaluation` objects of a batch, a read-only sequence.
+
+    Indexing, iterating and slicing give the objects in tuple order; each is built from the
+    batch's arrays the first time it is asked for and kept, so evaluating many tuples costs no
+    per-tuple Python work until the tuples are looked at one by one. The arrays themselves are
+    :attr:`batch`.
+
+    Args:
+        batch: The evaluation, with its beliefs kept.
+        master: The master set's elements (for the classifications' members).
+
+    Raises:
+        InvalidArgumentError: When the batch did not keep its beliefs.
+    """
+
+    def __init__(self, batch: EvaluationBatch, master: Sequence[Any]) -> None:
+        if batch.probs_h.shape[0] != len(batch):
             raise InvalidArgumentError("the beliefs were not kept (keep_probs=False)")
-        beliefs_h = BeliefBatch(self.probs_h, self.thetas)
-        beliefs_r = BeliefBatch(self.probs_r, self.thetas)
-        out = []
-        for p in range(len(self)):
-            cls = self.classification.classification(p, master)
-            ret_h, ret_r = float(self.return_h[p]), float(self.return_r[p])
-            out.append(
-                PairEvaluation(
-                    entropy_change=float(self.entropy_change[p]),
-                    regret=ret_h - ret_r,
-                    classification=cls,
-                    belief_h=beliefs_h[p],
-                    belief_r=beliefs_r[p],
-                    human_choice=cls.human_choice,
-                    human_choice_index=int(self.classification.human_choice[p]),
-                    mean_h=self.mean_h[p],
-                    mean_r=self.mean_r[p],
-                    plan_h=self.plans[int(self.plan_h[p])],
-                    plan_r=self.plans[int(self.plan_r[p])],
-                    return_h=ret_h,
-                    return_r=ret_r,
-                )
-            )
-        return out
+        self.batch = batch
+        self._master = list(master)
+        self._built: list[PairEvaluation | None] = [None] * len(batch)
+        self._beliefs = (BeliefBatch(batch.probs_h, batch.thetas),
+                         BeliefBatch(batch.probs_r, batch.thetas))  # fmt: skip
+
+    def __len__(self) -> int:
+        return len(self._built)
+
+    @overload
+    def __getitem__(self, index: int) -> PairEvaluation: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> list[PairEvaluation]: ...
+
+    def __getitem__(self, index: int | slice) -> PairEvaluation | list[PairEvaluation]:
+        if isinstance(index, slice):
+            return [self[p] for p in range(*index.indices(len(self)))]
+        p = range(len(self))[index]  # IndexError for out of range, negatives counted back
+        built = self._built[p]
+        if built is None:
+            built = self._built[p] = self._build(p)
+        return built
+
+    def __repr__(self) -> str:
+        return f"PairEvaluations({len(self)} tuples)"
+
+    def _build(self, p: int) -> PairEvaluation:
+        b = self.batch
+        cls = b.classification.classification(p, self._master)
+        ret_h, ret_r = float(b.return_h[p]), float(b.return_r[p])
+        return PairEvaluation(
+            entropy_change=float(b.entropy_change[p]),
+            regret=ret_h - ret_r,
+            classification=cls,
+            belief_h=self._beliefs[0][p],
+            belief_r=self._beliefs[1][p],
+            human_choice=cls.human_choice,
+            human_choice_index=int(b.classification.human_choice[p]),
+            mean_h=b.mean_h[p],
+            mean_r=b.mean_r[p],
+            plan_h=b.plans[int(b.plan_h[p])],
+            plan_r=b.plans[int(b.plan_r[p])],
+            return_h=ret_h,
+            return_r=ret_r,
+        )
 
 
 @dataclass(frozen=True, eq=False)

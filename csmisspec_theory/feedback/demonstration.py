@@ -113,7 +113,7 @@ def evaluate_pairs(
     beta: float = 1.0,
     *,
     chunk_size: int | None = None,
-) -> list[PairEvaluation]:
+) -> Sequence[PairEvaluation]:
     r"""Evaluate many tuples ``⟨C_R, C_H⟩`` drawn from one master set (SPEC §2.5).
 
     Each pair is ``(robot, human)``; each side is a boolean membership mask of length
@@ -132,7 +132,9 @@ def evaluate_pairs(
         chunk_size: Passed to the batched DP; never changes the results.
 
     Returns:
-        One :class:`PairEvaluation` per pair, in order. Row ``p`` is exactly what
+        One :class:`PairEvaluation` per pair, in order, as a read-only sequence
+        (:class:`~csmisspec_theory.core.results.PairEvaluations`, whose ``.batch`` holds the
+        arrays) that builds each object when it is first indexed. Row ``p`` is exactly what
         :func:`evaluate_pair` returns for the same sets (up to ``human_choice_index``), whatever
         the other pairs are.
 
@@ -181,6 +183,9 @@ def _pair_masks(pairs: Sequence[Any], n: int) -> tuple[BoolArray, BoolArray]:
     parsed by :func:`_rows`. The error raised is the one met first when checking every side in
     order, robot before human, as if each were parsed alone.
     """
+    stacked = _stacked_masks(pairs, n)
+    if stacked is not None:
+        return _refuse_empty(stacked[:, 0], stacked[:, 1], n)
     robot: list[BoolArray] = []
     human: list[BoolArray] = []
     try:
@@ -198,6 +203,25 @@ def _pair_masks(pairs: Sequence[Any], n: int) -> tuple[BoolArray, BoolArray]:
     return _refuse_empty(robot, human, n)
 
 
+def _stacked_masks(pairs: Sequence[Any], n: int) -> BoolArray | None:
+    """Every pair as one ``(P, 2, n)`` boolean array, or None.
+
+    Only when every pair is a tuple of two ``(n,)`` boolean arrays: one C-level stack instead
+    of a Python step per pair, the same masks the per-pair parse gives.
+    """
+    if not all(type(p) is tuple and len(p) == 2 for p in pairs) or not all(
+        type(a) is np.ndarray and type(b) is np.ndarray for a, b in pairs
+    ):
+        return None
+    try:
+        stacked = np.array(pairs)
+    except ValueError:  # sides of different shapes
+        return None
+    if stacked.dtype != np.bool_ or stacked.shape != (len(pairs), 2, n):
+        return None
+    return stacked
+
+
 def _side_mask(spec: object, n: int, where: str) -> BoolArray:
     """One side of a pair as a mask: a ``(n,)`` boolean array as is, else through :func:`_rows`."""
     if type(spec) is np.ndarray and spec.dtype == np.bool_ and spec.shape == (n,):
@@ -208,7 +232,7 @@ def _side_mask(spec: object, n: int, where: str) -> BoolArray:
 
 
 def _refuse_empty(
-    robot: list[BoolArray], human: list[BoolArray], n: int
+    robot: list[BoolArray] | BoolArray, human: list[BoolArray] | BoolArray, n: int
 ) -> tuple[BoolArray, BoolArray]:
     """The stacked masks, refusing the first empty set (robot before human, pair by pair)."""
     masks = (
