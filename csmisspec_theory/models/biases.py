@@ -336,8 +336,10 @@ def myopic_trajectories(world: Gridworld, prior: Prior, h: int) -> list[Trajecto
         todo = [int(i) for i in np.flatnonzero(~done)]
         if not todo:
             break
-        for cell in dict.fromkeys(here[i] for i in todo):
-            rows = [i for i in todo if here[i] == cell]
+        groups: dict[tuple[int, int], list[int]] = {}
+        for i in todo:  # grouped before anyone moves: each θ moves once per step
+            groups.setdefault(here[i], []).append(i)
+        for cell, rows in groups.items():
             local = Gridworld(world.lava, horizon=min(k, world.horizon - t), start=cell,
                               goal=world.goal)  # fmt: skip
             plans = planner_for(local).trajectories(thetas[rows])
