@@ -27,18 +27,25 @@ __all__ = [
     "MAX_MAGNITUDE",
     "TIE_TOL",
     "as_array",
+    "as_indices",
     "as_int",
     "as_path",
     "as_sequence",
+    "bool_mask",
     "check_beta",
+    "check_flag",
     "check_index",
+    "check_instance",
+    "check_method",
     "check_pair_masks",
     "check_real",
     "check_rng",
     "check_size",
     "check_tol",
     "float_array",
+    "index_array",
     "is_real",
+    "log_array",
     "readonly",
 ]
 
@@ -269,14 +276,20 @@ def check_rng(rng: object, name: str = "rng") -> np.random.Generator:
 
 
 def float_array(
-    value: Any, name: str, ndim: int, *, max_magnitude: float | None = None
+    value: Any,
+    name: str,
+    ndim: int,
+    *,
+    max_magnitude: float | None = None,
+    allow_inf: bool = False,
 ) -> npt.NDArray[np.float64]:
     """Convert to a float64 array of the given rank, rejecting non-real and non-finite entries.
 
     Accepted entries are real numbers (ints, floats, numpy numbers, bools of a numeric array):
     strings (``"1.5"``), complex numbers, ``None`` and other objects are refused rather than
     parsed or truncated, and so are magnitudes over ``max_magnitude`` when it is given
-    (:data:`MAX_MAGNITUDE` where the values are summed further).
+    (:data:`MAX_MAGNITUDE` where the values are summed further). ``allow_inf`` accepts
+    ``±inf`` entries (scores, log-probabilities); NaN is always refused.
 
     Raises:
         InvalidTypeError: For a non-numeric entry, a string or a complex number.
@@ -323,14 +336,142 @@ def float_array(
         )
     if arr.ndim != ndim:
         raise InvalidArgumentError(f"{name} must be {ndim}-dimensional, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if allow_inf:
+        if bool(np.any(np.isnan(arr))):
+            raise InvalidArgumentError(f"{name} must not hold NaN")
+    elif not np.all(np.isfinite(arr)):
         raise InvalidArgumentError(f"{name} must be finite; it holds NaN or infinite values")
-    if max_magnitude is not None and arr.size and float(np.max(np.abs(arr))) > max_magnitude:
+    finite = arr[np.isfinite(arr)] if allow_inf else arr
+    if max_magnitude is not None and finite.size and float(np.max(np.abs(finite))) > max_magnitude:
         raise InvalidArgumentError(
             f"{name} holds a magnitude over {max_magnitude:g}; rescale it (the argmax and the "
             "classification are invariant to a positive scale)"
         )
     return arr
+
+
+def log_array(value: Any, name: str, ndim: int) -> npt.NDArray[np.float64]:
+    """A float64 array of log-probabilities: real, no NaN, no ``+inf`` (``-inf`` is log 0).
+
+    Raises:
+        InvalidTypeError: For a non-numeric entry, a string or a complex number.
+        InvalidArgumentError: For a ragged nesting, the wrong rank, a NaN or a ``+inf``.
+
+    Examples:
+        >>> log_array([[0.0, -math.inf]], "loglik", 2).tolist()
+        [[0.0, -inf]]
+    """
+    arr = float_array(value, name, ndim, allow_inf=True)
+    if bool(np.any(arr == np.inf)):
+        raise InvalidArgumentError(f"{name} must hold log-probabilities; it holds +inf")
+    return arr
+
+
+def bool_mask(
+    value: Any, name: str, shape: tuple[int | None, ...], *, allow_01: bool = False
+) -> npt.NDArray[np.bool_]:
+    """A boolean membership mask of the given shape (``None``: any length on that axis).
+
+    ``allow_01`` also accepts an integer array of zeros and ones (``[[1, 1, 0]]``).
+
+    Raises:
+        InvalidTypeError: For a mask that is not boolean (or 0/1 when allowed).
+        InvalidArgumentError: For a ragged nesting or another shape.
+
+    Examples:
+        >>> bool_mask([[True, False]], "robot", (None, 2)).shape
+        (1, 2)
+    """
+    arr = as_array(value, name)
+    if arr.dtype != np.bool_:
+        zero_one = arr.dtype.kind in "iu" and bool(np.isin(arr, (0, 1)).all())
+        if not (allow_01 and zero_one):
+            raise InvalidTypeError(
+                f"{name} must be a boolean membership mask, got dtype {arr.dtype}"
+            )
+        arr = arr.astype(bool)
+    fits = arr.ndim == len(shape) and all(
+        want is None or got == want for got, want in zip(arr.shape, shape, strict=True)
+    )
+    if not fits:
+        wanted = "(" + ", ".join("*" if w is None else str(w) for w in shape) + ")"
+        raise InvalidArgumentError(f"{name} must have shape {wanted}, got {arr.shape}")
+    return arr
+
+
+def index_array(value: Any, name: str, n: int, *, ndim: int = 1) -> npt.NDArray[np.intp]:
+    """Integer indices into ``n`` elements (``0 ≤ i < n``) as an ``intp`` array of rank ``ndim``.
+
+    An empty list is accepted (zero indices); floats, bools and strings are refused.
+
+    Raises:
+        InvalidTypeError: For entries that are not integers.
+        InvalidArgumentError: For a ragged nesting, the wrong rank or an index out of range.
+
+    Examples:
+        >>> index_array([2, 0], "chosen", 3).tolist()
+        [2, 0]
+    """
+    arr = as_array(value, name)
+    if arr.size == 0 and arr.dtype.kind in "fO":
+        arr = arr.astype(np.intp)  # [] has dtype float64
+    if arr.dtype.kind not in "iu":
+        raise InvalidTypeError(f"{name} must hold integer indices, got dtype {arr.dtype}")
+    if arr.ndim != ndim:
+        raise InvalidArgumentError(f"{name} must be {ndim}-dimensional, got shape {arr.shape}")
+    if arr.size and (int(arr.min()) < 0 or int(arr.max()) >= n):
+        raise InvalidArgumentError(f"{name} must hold indices in 0..{n - 1}, got {arr.tolist()}")
+    return arr.astype(np.intp)
+
+
+def as_indices(value: object, name: str, *, allow_empty: bool = True) -> list[int]:
+    """An ordered collection of integers (pool indices, stop times...) as a list of ints.
+
+    Raises:
+        InvalidTypeError: If ``value`` is not an ordered collection or holds a non-integer.
+        InvalidArgumentError: If it is empty and ``allow_empty`` is false.
+
+    Examples:
+        >>> as_indices((0, 2), "shown")
+        [0, 2]
+    """
+    items = as_sequence(value, name, allow_empty=allow_empty)
+    return [as_int(i, f"{name}[{j}]") for j, i in enumerate(items)]
+
+
+def check_instance(value: Any, kind: type | tuple[type, ...], name: str) -> Any:
+    """``value`` itself when it is an instance of ``kind``, else :class:`InvalidTypeError`."""
+    if not isinstance(value, kind):
+        kinds = kind if isinstance(kind, tuple) else (kind,)
+        expected = " or ".join(k.__name__ for k in kinds)
+        raise InvalidTypeError(f"{name} must be a {expected}, got {type(value).__name__}")
+    return value
+
+
+def check_method(value: Any, name: str, *methods: str) -> Any:
+    """``value`` itself when it has every named method (a protocol: a human or robot model).
+
+    Raises:
+        InvalidTypeError: Naming the argument and the missing method (arrays, numbers and
+            strings are data, never models, whatever methods they have).
+    """
+    data = isinstance(value, np.ndarray | numbers.Number | str | bytes)
+    for method in methods:
+        if data or not callable(getattr(value, method, None)):
+            raise InvalidTypeError(
+                f"{name} must have a {method}(...) method, got {type(value).__name__}"
+            )
+    return value
+
+
+def check_flag(value: object, name: str) -> bool:
+    """A yes/no option: ``True`` or ``False`` (or a numpy bool), never a truthy stand-in.
+
+    ``1``, ``"no"`` or an array is an :class:`InvalidTypeError`.
+    """
+    if not isinstance(value, bool | np.bool_):
+        raise InvalidTypeError(f"{name} must be True or False, got {value!r:.40}")
+    return bool(value)
 
 
 def as_array(value: Any, name: str) -> npt.NDArray[Any]:
