@@ -28,7 +28,20 @@ import numpy.typing as npt
 from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.models.robust import CandidateSetsRobot
-from csmisspec_theory.validation import TIE_TOL, as_int, check_rng, float_array
+from csmisspec_theory.validation import (
+    TIE_TOL,
+    as_indices,
+    as_int,
+    as_sequence,
+    bool_mask,
+    check_flag,
+    check_instance,
+    check_method,
+    check_real,
+    check_rng,
+    check_size,
+    float_array,
+)
 from csmisspec_theory.worlds.gridworld import Gridworld, Trajectory, planner_for, rollout
 
 __all__ = [
@@ -51,7 +64,7 @@ FEATURES = ("lava", "goal", "alive")
 
 
 def _trajectories(master: Sequence[Trajectory]) -> list[Trajectory]:
-    items = list(master)
+    items = list(as_sequence(master, "master"))
     if not items:
         raise InvalidArgumentError("master is empty; a choice set needs at least one element")
     for i, t in enumerate(items):
@@ -61,10 +74,7 @@ def _trajectories(master: Sequence[Trajectory]) -> list[Trajectory]:
 
 
 def _mask(mask: npt.ArrayLike, n: int, name: str = "mask") -> BoolArray:
-    m = np.asarray(mask)
-    if m.dtype != np.bool_ or m.shape != (n,):
-        raise InvalidArgumentError(f"{name} must be a boolean mask of shape ({n},), got {m.shape}")
-    return m
+    return bool_mask(mask, name, (n,))
 
 
 def goal_termination(master: Sequence[Trajectory]) -> BoolArray:
@@ -128,7 +138,7 @@ def limited_attention(
         raise InvalidArgumentError(f"m must be at least 1, got {k}")
     j = _feature_index(feature)
     f = np.array([t.features[j] for t in items])
-    order = np.argsort(-f if most else f, kind="stable")
+    order = np.argsort(-f if check_flag(most, "most") else f, kind="stable")
     out = np.zeros(len(items), dtype=bool)
     out[order[:k]] = True
     return out
@@ -158,9 +168,7 @@ def satisficing(
         [False, False, False, True]
     """
     v = float_array(values, "values", 1)
-    t = float(threshold)
-    if not math.isfinite(t):
-        raise InvalidArgumentError(f"threshold must be finite, got {threshold!r}")
+    t = check_real(threshold, "threshold")
     seq = _permutation(order, v.size)
     out = np.zeros(v.size, dtype=bool)
     for i in seq:
@@ -173,7 +181,7 @@ def satisficing(
 def _permutation(order: Sequence[int] | None, n: int) -> list[int]:
     if order is None:
         return list(range(n))
-    seq = [as_int(i, "order") for i in order]
+    seq = as_indices(order, "order")
     if sorted(seq) != list(range(n)):
         raise InvalidArgumentError(f"order must be a permutation of 0..{n - 1}, got {list(order)}")
     return seq
@@ -204,10 +212,8 @@ class RandomOrderSatisficing:
         v = float_array(self.values, "values", 1)
         if v.size == 0:
             raise InvalidArgumentError("values is empty")
-        if not math.isfinite(float(self.threshold)):
-            raise InvalidArgumentError(f"threshold must be finite, got {self.threshold!r}")
         object.__setattr__(self, "values", v)
-        object.__setattr__(self, "threshold", float(self.threshold))
+        object.__setattr__(self, "threshold", check_real(self.threshold, "threshold"))
 
     @property
     def accepting(self) -> BoolArray:
@@ -297,11 +303,12 @@ def generator_robot(
         >>> robot.sets.tolist(), np.round(robot.weights, 3).tolist()
         ([[True, False], [True, True]], [1.0, 1.0])
     """
-    if isinstance(n, bool) or not isinstance(n, int | np.integer) or not 1 <= n <= 16:
-        raise InvalidArgumentError(f"n must be an integer in 1..16, got {n!r}")
-    codes = np.arange(1, 2 ** int(n), dtype=np.int64)
-    masks = ((codes[:, None] >> np.arange(int(n))) & 1).astype(bool)
-    log_p = np.array([generator.log_prob(m) for m in masks])
+    check_method(generator, "generator", "log_prob")
+    size = check_size(n, "n", limit=16)
+    codes = np.arange(1, 2**size, dtype=np.int64)
+    masks = ((codes[:, None] >> np.arange(size)) & 1).astype(bool)
+    log_p = np.array([check_real(generator.log_prob(m), "generator.log_prob(mask)",
+                                 allow_inf=True, high=0.0) for m in masks])  # fmt: skip
     keep = np.isfinite(log_p)
     if not keep.any():
         raise InvalidArgumentError("the generator gives every non-empty set probability 0")
@@ -325,6 +332,7 @@ def myopic_trajectories(world: Gridworld, prior: Prior, h: int) -> list[Trajecto
     k = as_int(h, "h")
     if k < 1:
         raise InvalidArgumentError(f"h must be at least 1, got {k}")
+    check_instance(prior, Prior, "prior")
     if prior.dim != 3:
         raise InvalidArgumentError(f"prior parameters must have dimension 3, got {prior.dim}")
     thetas = prior.thetas

@@ -27,7 +27,14 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import linear_rewards
 from csmisspec_theory.errors import InvalidArgumentError
-from csmisspec_theory.validation import TIE_TOL, float_array, is_real, readonly
+from csmisspec_theory.validation import (
+    MAX_MAGNITUDE,
+    TIE_TOL,
+    as_sequence,
+    check_real,
+    float_array,
+    readonly,
+)
 
 __all__ = ["CVaRPlanner", "cvar", "robust_objective"]
 
@@ -35,11 +42,25 @@ FloatArray = npt.NDArray[np.float64]
 
 
 def _check_alpha_lam(alpha: object, lam: object) -> tuple[float, float]:
-    if not is_real(alpha) or not 0.0 < float(alpha) <= 1.0:
-        raise InvalidArgumentError(f"alpha must be a number in (0, 1], got {alpha!r}")
-    if not is_real(lam) or not 0.0 <= float(lam) <= 1.0:
-        raise InvalidArgumentError(f"lam must be a number in [0, 1], got {lam!r}")
-    return float(alpha), float(lam)
+    a = check_real(alpha, "alpha", low=0.0, high=1.0)
+    if a == 0.0:
+        raise InvalidArgumentError("alpha must be a number in (0, 1], got 0")
+    return a, check_real(lam, "lam", low=0.0, high=1.0)
+
+
+def _returns_and_beliefs(returns: npt.ArrayLike, probs: npt.ArrayLike) -> tuple[
+    FloatArray, FloatArray
+]:  # fmt: skip
+    """Returns ``(K, N)`` and beliefs ``(Q, K)`` on the simplex (every objective: finite)."""
+    r = float_array(returns, "returns", 2)
+    p = float_array(probs, "probs", 2)
+    if p.shape[1] != r.shape[0]:
+        raise InvalidArgumentError(
+            f"probs (Q, K) and returns (K, N) must share K; got {p.shape} and {r.shape}"
+        )
+    if np.any((p < 0) | (p > 1)) or np.any(np.abs(p.sum(axis=1) - 1.0) > 1e-6):
+        raise InvalidArgumentError("probs must be beliefs: rows of probabilities summing to 1")
+    return r, p
 
 
 def cvar(returns: npt.ArrayLike, probs: npt.ArrayLike, alpha: float) -> FloatArray:
@@ -54,7 +75,8 @@ def cvar(returns: npt.ArrayLike, probs: npt.ArrayLike, alpha: float) -> FloatArr
         ``(Q, N)``: the CVaR of each candidate under each belief.
 
     Raises:
-        InvalidArgumentError: For mismatched shapes or ``alpha`` outside ``(0, 1]``.
+        InvalidArgumentError: For mismatched shapes, ``alpha`` outside ``(0, 1]`` or belief
+            rows off the simplex (each row in ``[0, 1]``, summing to 1 within ``1e-6``).
 
     Examples:
         Returns 0 and 10 with probabilities 0.2 and 0.8; the worst 30 % is 0.2 at 0 and 0.1
@@ -64,12 +86,7 @@ def cvar(returns: npt.ArrayLike, probs: npt.ArrayLike, alpha: float) -> FloatArr
         3.333333333333
     """
     a, _ = _check_alpha_lam(alpha, 1.0)
-    r = float_array(returns, "returns", 2)
-    p = float_array(probs, "probs", 2)
-    if p.shape[1] != r.shape[0]:
-        raise InvalidArgumentError(
-            f"probs (Q, K) and returns (K, N) must share K; got {p.shape} and {r.shape}"
-        )
+    r, p = _returns_and_beliefs(returns, probs)
     order = np.argsort(r, axis=0, kind="stable")  # (K, N) ascending per candidate
     r_sorted = np.take_along_axis(r, order, axis=0)  # (K, N)
     p_sorted = p[:, order]  # (Q, K, N)
@@ -89,8 +106,7 @@ def robust_objective(
         [[5.666667]]
     """
     a, lm = _check_alpha_lam(alpha, lam)
-    r = float_array(returns, "returns", 2)
-    p = float_array(probs, "probs", 2)
+    r, p = _returns_and_beliefs(returns, probs)
     mean = p @ r
     if lm == 1.0:
         out: FloatArray = mean
@@ -130,18 +146,19 @@ class CVaRPlanner:
         lam: float = 0.5,
         plans: Sequence[Any] | None = None,
     ) -> None:
-        f = float_array(features, "features", 2)
+        f = float_array(features, "features", 2, max_magnitude=MAX_MAGNITUDE)
         if f.shape[0] == 0:
             raise InvalidArgumentError("features is empty; give at least one candidate")
         self.alpha, self.lam = _check_alpha_lam(alpha, lam)
-        if plans is not None and len(plans) != f.shape[0]:
-            raise InvalidArgumentError(f"plans has {len(plans)} entries for {f.shape[0]} features")
+        items = None if plans is None else as_sequence(plans, "plans")
+        if items is not None and len(items) != f.shape[0]:
+            raise InvalidArgumentError(f"plans has {len(items)} entries for {f.shape[0]} features")
         self.features: FloatArray = readonly(f.copy())
-        self.candidates: list[Any] = list(range(f.shape[0])) if plans is None else list(plans)
+        self.candidates: list[Any] = list(range(f.shape[0])) if items is None else list(items)
 
     def scores(self, probs: npt.ArrayLike, thetas: npt.ArrayLike) -> FloatArray:
         """The objective of every candidate under every belief ``(Q, N)``."""
-        t = float_array(thetas, "thetas", 2)
+        t = float_array(thetas, "thetas", 2, max_magnitude=MAX_MAGNITUDE)
         if t.shape[1] != self.features.shape[1]:
             raise InvalidArgumentError(
                 f"thetas have dimension {t.shape[1]}, the candidates {self.features.shape[1]}"

@@ -37,7 +37,16 @@ from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.core.inference import Observation
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.models.robust import candidate_log_likelihoods, robust_posterior
-from csmisspec_theory.validation import TIE_TOL, check_beta, float_array
+from csmisspec_theory.validation import (
+    TIE_TOL,
+    as_sequence,
+    bool_mask,
+    check_beta,
+    check_instance,
+    float_array,
+    index_array,
+    log_array,
+)
 
 __all__ = [
     "auc",
@@ -51,21 +60,19 @@ FloatArray = npt.NDArray[np.float64]
 
 
 def _log_prior(prior: Prior) -> FloatArray:
-    if not isinstance(prior, Prior):
-        raise InvalidTypeError(f"prior must be a Prior, got {type(prior).__name__}")
+    check_instance(prior, Prior, "prior")
     with np.errstate(divide="ignore"):
         out: FloatArray = np.log(prior.weights)
     return out
 
 
 def _loglik_table(loglik: npt.ArrayLike, prior: Prior) -> FloatArray:
-    ll = np.asarray(loglik, dtype=np.float64)
-    if ll.ndim != 2 or ll.shape[1] != prior.k or ll.shape[0] == 0:
+    check_instance(prior, Prior, "prior")
+    ll = log_array(loglik, "loglik", 2)
+    if ll.shape[1] != prior.k or ll.shape[0] == 0:
         raise InvalidArgumentError(
             f"loglik must be an (N >= 1, K = {prior.k}) array of log-likelihoods, got {ll.shape}"
         )
-    if np.any(np.isnan(ll)) or np.any(ll == np.inf):
-        raise InvalidArgumentError("loglik must hold log-likelihoods (no NaN, no +inf)")
     return ll
 
 
@@ -79,7 +86,7 @@ def observation_log_likelihoods(observations: Sequence[Observation], beta: float
         [[-0.3133, -1.3133]]
     """
     rows = []
-    for i, o in enumerate(observations):
+    for i, o in enumerate(as_sequence(observations, "observations")):
         if not isinstance(o, Observation):
             raise InvalidTypeError(f"observations[{i}] must be an Observation, got {o!r}")
         n = o.values.shape[1]
@@ -191,13 +198,17 @@ def rank_check(
         (0.268941, 0.268941)
     """
     u = float_array(values, "values", 2)
-    s = np.asarray(sets)
-    c = np.asarray(chosen).astype(np.intp)
+    c = index_array(chosen, "chosen", u.shape[1])
+    s = bool_mask(sets, "sets", (c.size, u.shape[1]))
+    check_instance(prior, Prior, "prior")
+    if u.shape[0] != prior.k or c.size == 0:
+        raise InvalidArgumentError(
+            f"values must have K = {prior.k} rows and chosen at least one index; got "
+            f"{u.shape} and {c.shape}"
+        )
     b = check_beta(beta)
     if math.isinf(b):
         raise InvalidArgumentError("rank_check needs a finite beta, got inf")
-    if s.dtype != np.bool_ or s.shape != (c.size, u.shape[1]) or c.size == 0:
-        raise InvalidArgumentError(f"sets must be a boolean ({c.size}, {u.shape[1]}) array")
     if not np.all(s[np.arange(c.size), c]):
         raise InvalidArgumentError("every chosen element must be inside its set")
     loglik = np.stack(
@@ -219,12 +230,10 @@ def auc(positive: npt.ArrayLike, negative: npt.ArrayLike) -> float:
         >>> auc([3.0, 2.0], [1.0, 2.0])
         0.875
     """
-    pos = np.asarray(positive, dtype=np.float64)
-    neg = np.asarray(negative, dtype=np.float64)
-    if pos.ndim != 1 or neg.ndim != 1 or pos.size == 0 or neg.size == 0:
-        raise InvalidArgumentError("auc needs 1-D arrays of positive and negative scores")
-    if np.any(np.isnan(pos)) or np.any(np.isnan(neg)):
-        raise InvalidArgumentError("auc scores must not be NaN")
+    pos = float_array(positive, "positive", 1, allow_inf=True)
+    neg = float_array(negative, "negative", 1, allow_inf=True)
+    if pos.size == 0 or neg.size == 0:
+        raise InvalidArgumentError("auc needs non-empty arrays of positive and negative scores")
     greater = (pos[:, None] > neg[None, :]).sum()
     ties = (pos[:, None] == neg[None, :]).sum()
     return float((greater + 0.5 * ties) / (pos.size * neg.size))

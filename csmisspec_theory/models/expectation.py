@@ -44,9 +44,20 @@ from csmisspec_theory.core.pipeline import ChoiceProblem, HumanModel, RobotModel
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
 from csmisspec_theory.models.humans import GivenChoices
-from csmisspec_theory.validation import TIE_TOL, as_int, check_pair_masks, check_rng, check_tol
+from csmisspec_theory.validation import (
+    TIE_TOL,
+    check_flag,
+    check_method,
+    check_pair_masks,
+    check_rng,
+    check_size,
+    check_tol,
+    float_array,
+    log_array,
+)
 
 __all__ = [
+    "MAX_SAMPLES",
     "MEASURES",
     "ChoiceDistribution",
     "ExpectedEvaluation",
@@ -59,6 +70,9 @@ __all__ = [
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 IntArray = npt.NDArray[np.intp]
+
+MAX_SAMPLES = 10**6
+"""The most draws per tuple :func:`monte_carlo_evaluation` takes (its memory is ``P · s · n``)."""
 
 MEASURES = ("entropy_change", "regret", "entropy_h", "entropy_r", "return_h", "return_r")
 """The per-row measures of an :class:`~csmisspec_theory.core.pipeline.EvaluationBatch` whose
@@ -75,19 +89,24 @@ class ChoiceDistribution(Protocol):
         ...
 
 
-def _check(problem: object, robot: npt.ArrayLike, human: npt.ArrayLike) -> tuple[
-    ChoiceProblem, BoolArray, BoolArray
-]:  # fmt: skip
+def _check(
+    problem: object, robot: npt.ArrayLike, human: npt.ArrayLike, *models: tuple[str, object]
+) -> tuple[ChoiceProblem, BoolArray, BoolArray]:
+    """The problem and the masks; each ``(name, model)`` must have its protocol's method."""
     if not isinstance(problem, ChoiceProblem):
         raise InvalidTypeError(f"problem must be a ChoiceProblem, got {type(problem).__name__}")
     r, h = check_pair_masks(robot, human, problem.size)
+    methods = {"human_model": "log_probabilities", "robot_model": "beliefs"}
+    for name, model in models:
+        if model is not None or name != "reference_model":  # only the reference is optional
+            check_method(model, name, methods.get(name, "beliefs"))
     return problem, r, h
 
 
 def _log_probs(
     model: ChoiceDistribution, problem: ChoiceProblem, r: BoolArray, h: BoolArray
 ) -> FloatArray:
-    logp = np.asarray(model.log_probabilities(problem.true_values, r, h), dtype=np.float64)
+    logp = log_array(model.log_probabilities(problem.true_values, r, h), "log_probabilities", 2)
     if logp.shape != h.shape:
         raise InvalidArgumentError(
             f"the choice distribution returned shape {logp.shape}, expected {h.shape}"
@@ -118,7 +137,7 @@ def detection_probability(
         >>> round(float(detection_probability(problem, r, h, BoltzmannHuman(1.0))[0]), 6)
         0.731059
     """
-    p, r, h = _check(problem, robot, human)
+    p, r, h = _check(problem, robot, human, ("human_model", human_model))
     with np.errstate(under="ignore"):
         probs = np.exp(_log_probs(human_model, p, r, h))
     return _detection(probs, r, h)
@@ -170,7 +189,7 @@ class ExpectedEvaluation:
 
     def expect(self, row_values: npt.ArrayLike) -> FloatArray:
         """``E[x | c ∈ C_R]`` per tuple of any per-row quantity ``x`` ``(R,)``."""
-        x = np.asarray(row_values, dtype=np.float64)
+        x = float_array(row_values, "row_values", 1)
         if x.shape != self.weight.shape:
             raise InvalidArgumentError(
                 f"row_values must have shape {self.weight.shape}, got {x.shape}"
@@ -179,7 +198,15 @@ class ExpectedEvaluation:
         return out.astype(np.float64)
 
     def class_probability(self, cls: MisspecificationClass | str) -> FloatArray:
-        """``P(class = cls | c ∈ C_R)`` per tuple ``(P,)``: rows are classified with their ``c``."""
+        """``P(class = cls | c ∈ C_R)`` per tuple ``(P,)``: rows are classified with their ``c``.
+
+        Raises:
+            InvalidArgumentError: For ``cls`` that is not a
+                :class:`~csmisspec_theory.core.choices.MisspecificationClass` code.
+        """
+        codes = {str(c) for c in MisspecificationClass}
+        if not isinstance(cls, str) or str(cls) not in codes:
+            raise InvalidArgumentError(f"cls must be one of {sorted(codes)}, got {cls!r:.40}")
         return self.expect(self.rows.where(cls).astype(np.float64))
 
 
@@ -239,7 +266,9 @@ def expected_evaluation(
         >>> round(float(e.detection[0]), 6), e.weight.tolist()
         (0.333333, [0.5, 0.5])
     """
-    p, r, h = _check(problem, robot, human)
+    models = (("human_model", human_model), ("robot_model", robot_model),
+              ("reference_model", reference_model))  # fmt: skip
+    p, r, h = _check(problem, robot, human, *models)
     t = check_tol(tol)
     logp = _log_probs(human_model, p, r, h)
     inside = r & h & np.isfinite(logp)
@@ -270,7 +299,7 @@ def expected_evaluation(
         robot_model=robot_model,
         reference_model=reference_model,
         tol=t,
-        keep_probs=keep_probs,
+        keep_probs=check_flag(keep_probs, "keep_probs"),
     )
     count = r.shape[0]
     sums = {
@@ -331,11 +360,11 @@ def monte_carlo_evaluation(
             draws (no standard error).
         InvalidTypeError: For an ``rng`` that is not a ``numpy.random.Generator``.
     """
-    p, r, h = _check(problem, robot, human)
+    models = (("human_model", human_model), ("robot_model", robot_model),
+              ("reference_model", reference_model))  # fmt: skip
+    p, r, h = _check(problem, robot, human, *models)
     g = check_rng(rng)
-    s = as_int(samples, "samples")
-    if s < 2:
-        raise InvalidArgumentError(f"samples must be at least 2, got {s}")
+    s = check_size(samples, "samples", low=2, limit=MAX_SAMPLES)
     with np.errstate(under="ignore"):
         probs = np.exp(_log_probs(human_model, p, r, h))
     count, n = h.shape

@@ -14,7 +14,15 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.masks import MaskClassification, classify_masks
 from csmisspec_theory.errors import InvalidArgumentError
-from csmisspec_theory.validation import TIE_TOL, check_tol
+from csmisspec_theory.validation import (
+    TIE_TOL,
+    as_array,
+    as_indices,
+    as_int,
+    check_pair_masks,
+    check_tol,
+    is_real,
+)
 
 __all__ = ["GivenChoices", "OptimalHuman", "optimal_human_choices"]
 
@@ -83,13 +91,38 @@ class GivenChoices:
 
     choices: tuple[int, ...] | int
 
+    def __post_init__(self) -> None:
+        c: tuple[int, ...] | int
+        if is_real(self.choices) or isinstance(self.choices, bool):
+            c = low = as_int(self.choices, "choices")
+        else:
+            arr = as_array(self.choices, "choices")
+            fast = arr.ndim == 1 and arr.dtype.kind in "iu"  # an integer vector: no loop
+            c = tuple(arr.tolist()) if fast else tuple(as_indices(self.choices, "choices"))
+            low = min(c, default=0)
+        if low < 0:
+            raise InvalidArgumentError(f"choices must be master indices >= 0, got {self.choices}")
+        object.__setattr__(self, "choices", c)
+
     def choose(self, values: FloatArray, robot: BoolArray, human: BoolArray) -> IntArray:
-        """The given choices (broadcast to every tuple when a single index is given)."""
+        """The given choices (broadcast to every tuple when a single index is given).
+
+        Raises:
+            InvalidArgumentError: For masks of different shapes, or choices that are not one
+                per tuple or lie past the master set.
+        """
+        m = as_array(robot, "robot")
+        r, _ = check_pair_masks(m, human, m.shape[-1] if m.ndim else 0)
         if isinstance(self.choices, int):
-            return np.full(robot.shape[0], self.choices, dtype=np.intp)
-        out = np.asarray(self.choices, dtype=np.intp)
-        if out.shape != (robot.shape[0],):
+            out = np.full(r.shape[0], self.choices, dtype=np.intp)
+        else:
+            out = np.asarray(self.choices, dtype=np.intp)
+        if out.shape != (r.shape[0],):
             raise InvalidArgumentError(
-                f"GivenChoices holds {out.size} choices for {robot.shape[0]} tuples"
+                f"GivenChoices holds {out.size} choices for {r.shape[0]} tuples"
+            )
+        if out.size and int(out.max()) >= r.shape[1]:
+            raise InvalidArgumentError(
+                f"choices must be master indices below n = {r.shape[1]}, got {int(out.max())}"
             )
         return out

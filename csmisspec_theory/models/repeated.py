@@ -23,6 +23,7 @@ on ``θ*`` is a submartingale: ``E[B^{(n+1)}(θ*) | history] ≥ B^{(n)}(θ*)`` 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -30,12 +31,19 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import BeliefBatch, Prior
-from csmisspec_theory.core.inference import Observation, posterior_sequence
+from csmisspec_theory.core.inference import Observation, posterior_sequence, scaled_values
 from csmisspec_theory.core.masks import classify_masks
 from csmisspec_theory.core.pipeline import ChoiceProblem, measure
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.validation import TIE_TOL, check_beta, check_index
+from csmisspec_theory.validation import (
+    TIE_TOL,
+    as_sequence,
+    bool_mask,
+    check_beta,
+    check_index,
+    check_instance,
+)
 
 __all__ = [
     "FeedbackStep",
@@ -72,10 +80,7 @@ class FeedbackStep:
             raise InvalidTypeError(f"problem must be a ChoiceProblem, got {self.problem!r}")
         n = self.problem.size
         for name in ("robot", "human"):
-            m = np.asarray(getattr(self, name))
-            if m.dtype != np.bool_ or m.shape != (n,):
-                raise InvalidArgumentError(f"{name} must be a boolean mask of shape ({n},)")
-            object.__setattr__(self, name, m)
+            object.__setattr__(self, name, bool_mask(getattr(self, name), name, (n,)))
         c = check_index(self.choice, n, "choice")
         if not (self.robot[c] and self.human[c]):
             raise InvalidArgumentError(
@@ -90,15 +95,18 @@ class FeedbackStep:
         return Observation(self.problem.values[:, cols], int(np.searchsorted(cols, self.choice)))
 
 
-def _check_steps(steps: Sequence[FeedbackStep], prior: Prior) -> list[FeedbackStep]:
-    items = list(steps)
-    if not items:
-        raise InvalidArgumentError("steps is empty; give at least one observation")
+def _check_steps(
+    steps: Sequence[FeedbackStep], prior: Prior, name: str = "steps", *, allow_empty: bool = False
+) -> list[FeedbackStep]:
+    check_instance(prior, Prior, "prior")
+    items = list(as_sequence(steps, name))
+    if not items and not allow_empty:
+        raise InvalidArgumentError(f"{name} is empty; give at least one observation")
     for i, s in enumerate(items):
         if not isinstance(s, FeedbackStep):
-            raise InvalidTypeError(f"steps[{i}] must be a FeedbackStep, got {s!r}")
+            raise InvalidTypeError(f"{name}[{i}] must be a FeedbackStep, got {s!r:.80}")
         if s.problem.prior.k != prior.k:
-            raise InvalidArgumentError(f"steps[{i}] is over a prior of another size")
+            raise InvalidArgumentError(f"{name}[{i}] is over a prior of another size")
     return items
 
 
@@ -163,12 +171,20 @@ def expected_next_mass(
     ``problem``); the expectation enumerates it. An empty ``history`` starts from the prior.
     """
     b = check_beta(beta)
+    if math.isinf(b):
+        raise InvalidArgumentError("expected_next_mass needs a finite beta, got inf")
+    steps = _check_steps(history, prior, "history", allow_empty=True)
+    check_instance(problem, ChoiceProblem, "problem")
+    if problem.prior.k != prior.k:
+        raise InvalidArgumentError("problem is over a prior of another size")
     k = check_index(theta_index, prior.k, "theta_index")
-    h = np.asarray(human)
-    obs = [s.observation("human") for s in history]
+    h = bool_mask(human, "human", (problem.size,))
+    if not h.any():
+        raise InvalidArgumentError("human is an empty choice set")
+    obs = [s.observation("human") for s in steps]
     now = posterior_sequence(obs, prior, b).probs if obs else prior.weights
     cols = np.flatnonzero(h)
-    u = problem.values[k, cols] * b
+    u = scaled_values(problem.values[k, cols], b)
     lik = np.exp(u - u.max())
     lik = lik / lik.sum()
     total = 0.0

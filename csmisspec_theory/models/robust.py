@@ -66,7 +66,17 @@ from csmisspec_theory.errors import (
     InvalidArgumentError,
     InvalidTypeError,
 )
-from csmisspec_theory.validation import check_beta, float_array, readonly
+from csmisspec_theory.validation import (
+    as_array,
+    bool_mask,
+    check_beta,
+    check_instance,
+    check_real,
+    float_array,
+    index_array,
+    log_array,
+    readonly,
+)
 
 __all__ = [
     "AvailabilityRobot",
@@ -98,15 +108,10 @@ def _finite_beta(beta: object, who: str) -> float:
 
 def _cases(members: npt.ArrayLike, chosen: npt.ArrayLike, n: int) -> tuple[BoolArray, IntArray]:
     """Validate ``(P, n)`` masks and ``(P,)`` chosen master indices inside them."""
-    m = np.asarray(members)
-    c = np.asarray(chosen)
-    if m.dtype != np.bool_ or m.ndim != 2 or m.shape[1] != n:
-        raise InvalidArgumentError(f"members must be a boolean (P, {n}) array, got {m.shape}")
-    if c.shape != (m.shape[0],) or (c.size and not np.issubdtype(c.dtype, np.integer)):
+    m = bool_mask(members, "members", (None, n))
+    c = index_array(chosen, "chosen", n)
+    if c.shape != (m.shape[0],):
         raise InvalidArgumentError(f"chosen must be ({m.shape[0]},) integer indices")
-    c = c.astype(np.intp)
-    if np.any((c < 0) | (c >= n)):
-        raise InvalidArgumentError(f"chosen indices must lie in 0..{n - 1}, got {c.tolist()}")
     if not np.all(m[np.arange(c.size), c]):
         bad = int(np.flatnonzero(~m[np.arange(c.size), c])[0])
         raise InvalidArgumentError(f"chosen[{bad}] = {c[bad]} is not a member of set {bad}")
@@ -177,18 +182,13 @@ def candidate_log_likelihoods(
     """
     u = float_array(values, "values", 2)
     n = u.shape[1]
-    s = np.asarray(sets).astype(bool) if np.asarray(sets).dtype != np.bool_ else np.asarray(sets)
-    if s.ndim != 2 or s.shape[1] != n or s.shape[0] == 0:
+    s = bool_mask(sets, "sets", (None, n), allow_01=True)
+    if s.shape[0] == 0:
         raise InvalidArgumentError(f"sets must have shape (M, {n}) with M >= 1, got {s.shape}")
     if not np.all(s.any(axis=1)):
         raise InvalidArgumentError("every candidate set must be non-empty")
     logw = _log_weights(weights, s.shape[0], "weights")
-    c = np.asarray(chosen)
-    if c.ndim != 1 or (c.size and not np.issubdtype(c.dtype, np.integer)):
-        raise InvalidArgumentError("chosen must be a one-dimensional array of integer indices")
-    c = c.astype(np.intp)
-    if np.any((c < 0) | (c >= n)):
-        raise InvalidArgumentError(f"chosen indices must lie in 0..{n - 1}, got {c.tolist()}")
+    c = index_array(chosen, "chosen", n)
     x = scaled_values(u, _finite_beta(beta, "candidate_log_likelihoods"))
     parts = []
     for m in range(s.shape[0]):
@@ -201,11 +201,24 @@ def candidate_log_likelihoods(
     return _logsumexp_rows(np.stack(parts))
 
 
+def _probabilities(p: object, name: str = "p") -> float | FloatArray:
+    """A probability in ``[0, 1]`` or a vector of them."""
+    if as_array(p, name).ndim == 0:
+        x = check_real(p, name)
+        if not 0.0 <= x <= 1.0:
+            raise InvalidArgumentError(f"{name} must hold probabilities in [0, 1], got {p!r}")
+        return x
+    arr = float_array(p, name, 1)
+    if np.any((arr < 0) | (arr > 1)):
+        raise InvalidArgumentError(f"{name} must hold probabilities in [0, 1], got {p!r:.80}")
+    return arr
+
+
 def _availability(p: npt.ArrayLike | float, n: int) -> FloatArray:
-    arr = np.asarray(p, dtype=np.float64)
-    if arr.ndim == 0:
-        arr = np.full(n, float(arr))
-    if arr.shape != (n,) or not np.all(np.isfinite(arr)) or np.any((arr < 0) | (arr > 1)):
+    arr = _probabilities(p)
+    if isinstance(arr, float):
+        return np.full(n, arr)
+    if arr.shape != (n,):
         raise InvalidArgumentError(
             f"p must be a probability or an (n = {n},) array of probabilities in [0, 1]"
         )
@@ -296,8 +309,9 @@ def robust_posterior(loglik: npt.ArrayLike, prior: Prior) -> BeliefBatch:
         >>> b.probs.tolist()
         [[0.25, 0.75]]
     """
-    ll = float_array(loglik, "loglik", 2) if np.all(np.isfinite(loglik)) else np.asarray(loglik)
-    if ll.ndim != 2 or ll.shape[1] != prior.k or np.any(np.isnan(ll)) or np.any(ll == np.inf):
+    check_instance(prior, Prior, "prior")
+    ll = log_array(loglik, "loglik", 2)
+    if ll.shape[1] != prior.k:
         raise InvalidArgumentError(f"loglik must be a (P, {prior.k}) array of log-likelihoods")
     possible = np.isfinite(ll) & (prior.weights[None, :] > 0)
     if not np.all(possible.any(axis=1)):
@@ -339,8 +353,8 @@ class CandidateSetsRobot:
     beta: float = 1.0
 
     def __post_init__(self) -> None:
-        s = np.asarray(self.sets)
-        if s.dtype != np.bool_ or s.ndim != 2 or s.shape[0] == 0 or not np.all(s.any(axis=1)):
+        s = bool_mask(self.sets, "sets", (None, None))
+        if s.shape[0] == 0 or not np.all(s.any(axis=1)):
             raise InvalidArgumentError(
                 "sets must be a non-empty (M, n) boolean array of non-empty membership masks"
             )
@@ -395,11 +409,9 @@ class AvailabilityRobot:
     beta: float = 1.0
 
     def __post_init__(self) -> None:
-        arr = np.asarray(self.p, dtype=np.float64)
-        if arr.ndim > 1 or not np.all(np.isfinite(arr)) or np.any((arr < 0) | (arr > 1)):
-            raise InvalidArgumentError(f"p must hold probabilities in [0, 1], got {self.p!r}")
+        arr = _probabilities(self.p)
         b = _finite_beta(self.beta, "AvailabilityRobot")
-        object.__setattr__(self, "p", float(arr) if arr.ndim == 0 else readonly(arr.copy()))
+        object.__setattr__(self, "p", arr if isinstance(arr, float) else readonly(arr.copy()))
         object.__setattr__(self, "beta", b)
 
     def log_likelihoods(
