@@ -10,7 +10,7 @@ Misspecification, as mask pairs the classifier handles unchanged: **inattention*
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Sequence, Set
 
 import numpy as np
 import numpy.typing as npt
@@ -22,11 +22,18 @@ from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.feedback.demonstration import EVALUATION_TOL, demonstration_problem
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
 from csmisspec_theory.models import BoltzmannRobot, OptimalHuman
-from csmisspec_theory.validation import as_int
+from csmisspec_theory.validation import (
+    as_indices,
+    as_sequence,
+    check_flag,
+    check_method,
+    check_size,
+)
 from csmisspec_theory.worlds.gridworld import Gridworld, Trajectory
 
 __all__ = [
     "COMPARISON",
+    "MAX_POOL",
     "comparison_problem",
     "evaluate_comparisons",
     "inattention_masks",
@@ -36,6 +43,9 @@ __all__ = [
 
 BoolArray = npt.NDArray[np.bool_]
 IntArray = npt.NDArray[np.intp]
+
+MAX_POOL = 10**7
+"""The largest pool a comparison's masks are built over (each mask holds ``n`` booleans)."""
 
 
 def stay_put(world: Gridworld) -> Trajectory:
@@ -67,7 +77,10 @@ def comparison_problem(
             prior or ``theta_star``.
         InvalidTypeError: For a wrong type of world, prior or pool element.
     """
-    items = list(pool)
+    items = list(as_sequence(pool, "pool"))
+    for i, t in enumerate(items):
+        if not isinstance(t, Trajectory):
+            raise InvalidTypeError(f"pool[{i}] must be a Trajectory, got {type(t).__name__}")
     if len(set(items)) != len(items):
         raise InvalidArgumentError("pool holds a trajectory more than once")
     return demonstration_problem(world, items, prior, theta_star)
@@ -75,12 +88,12 @@ def comparison_problem(
 
 def _indices(n: int, indices: Iterable[int], name: str) -> IntArray:
     """Distinct pool indices ``0..n-1``, sorted (pool order breaks ties)."""
-    raw = [as_int(i, name) for i in indices]
-    rows = np.array(sorted(raw), dtype=np.intp)
-    if rows.size == 0:
+    raw = as_indices(list(indices) if isinstance(indices, Set) else indices, name)  # any order
+    if not raw:
         raise InvalidArgumentError(f"{name} is empty; a query needs at least one trajectory")
-    if rows[0] < 0 or rows[-1] >= n:
+    if min(raw) < 0 or max(raw) >= n:
         raise InvalidArgumentError(f"{name}: indices must lie in 0..{n - 1}, got {raw}")
+    rows = np.array(sorted(raw), dtype=np.intp)
     if np.any(np.diff(rows) == 0):
         raise InvalidArgumentError(f"{name}: an index appears more than once in {raw}")
     return rows
@@ -107,15 +120,16 @@ def inattention_masks(
         >>> r.tolist(), h.tolist()
         ([[True, True, True]], [[False, False, True]])
     """
-    q = _indices(n, shown, "shown")
-    a = _indices(n, attended, "attended")
+    size = check_size(n, "n", limit=MAX_POOL)
+    q = _indices(size, shown, "shown")
+    a = _indices(size, attended, "attended")
     if q.size < 2:
         raise InvalidArgumentError(f"a comparison shows at least 2 trajectories, got {q.size}")
     if not np.isin(a, q).all() or a.size == q.size:
         raise InvalidArgumentError(
             f"attended {a.tolist()} must be a proper subset of shown {q.tolist()}"
         )
-    return _mask(n, q), _mask(n, a)
+    return _mask(size, q), _mask(size, a)
 
 
 def unshown_masks(
@@ -135,11 +149,12 @@ def unshown_masks(
         >>> r.tolist(), h.tolist()
         ([[True, True, False]], [[True, True, True]])
     """
-    q = _indices(n, shown, "shown")
-    e = _indices(n, extra, "extra")
+    size = check_size(n, "n", limit=MAX_POOL)
+    q = _indices(size, shown, "shown")
+    e = _indices(size, extra, "extra")
     if np.isin(e, q).any():
         raise InvalidArgumentError(f"extra {e.tolist()} must not meet shown {q.tolist()}")
-    return _mask(n, q), _mask(n, np.union1d(q, e))
+    return _mask(size, q), _mask(size, np.union1d(q, e))
 
 
 def evaluate_comparisons(
@@ -172,6 +187,8 @@ def evaluate_comparisons(
         >>> str(evaluate_comparisons(problem, r, h).classification.classes()[0])
         'B2'
     """
+    if human_model is not None:
+        check_method(human_model, "human_model", "choose")
     return evaluate(
         problem,
         robot,
@@ -179,7 +196,7 @@ def evaluate_comparisons(
         human_model=OptimalHuman(EVALUATION_TOL) if human_model is None else human_model,
         robot_model=BoltzmannRobot(beta),
         tol=EVALUATION_TOL,
-        keep_probs=keep_probs,
+        keep_probs=check_flag(keep_probs, "keep_probs"),
     )
 
 

@@ -14,7 +14,7 @@ The **off-switch** is the e-stop restricted to ``{stop after 0, no stop}``:
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Set
 
 import numpy as np
 import numpy.typing as npt
@@ -24,8 +24,9 @@ from csmisspec_theory.core.pipeline import ChoiceProblem
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.feedback.demonstration import demonstration_problem
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
-from csmisspec_theory.validation import as_int
+from csmisspec_theory.validation import as_indices, as_int, check_flag, check_size
 from csmisspec_theory.worlds.gridworld import Gridworld, Trajectory, rollout
+from csmisspec_theory.worlds.gridworld.world import MAX_HORIZON
 
 __all__ = [
     "ESTOP",
@@ -108,6 +109,14 @@ def _time(t: object, horizon: int, name: str, *, no_stop: bool) -> int:
     return tt
 
 
+def _length(length: object) -> int:
+    """``T``: the moves of the robot's trajectory, ``1 ≤ T ≤`` the horizon limit."""
+    n = as_int(length, "length")
+    if n < 1:
+        raise InvalidArgumentError(f"length must be >= 1 (moves of ξ_R), got {n}")
+    return check_size(n, "length (moves of ξ_R)", limit=MAX_HORIZON)
+
+
 def estop_masks(length: int, stops: Iterable[int], *, no_stop: bool = True) -> BoolArray:
     """The ``(1, T + 1)`` mask of the choices "stop after ``t``" for ``t`` in ``stops``.
 
@@ -117,19 +126,19 @@ def estop_masks(length: int, stops: Iterable[int], *, no_stop: bool = True) -> B
         no_stop: Include "no stop" (element ``T``).
 
     Raises:
-        InvalidArgumentError: For ``T < 1``, a stop time out of range, or an empty set.
+        InvalidArgumentError: For ``T`` outside ``1..MAX_HORIZON`` (a trajectory's moves), a
+            stop time out of range, or an empty set.
+        InvalidTypeError: For a ``stops`` that is not a collection of integers.
 
     Examples:
         >>> estop_masks(3, [0]).tolist()  # the off-switch: stop now or let it run
         [[True, False, False, True]]
     """
-    n = as_int(length, "length")
-    if n < 1:
-        raise InvalidArgumentError(f"length must be >= 1 (moves of ξ_R), got {n}")
+    n = _length(length)
     mask = np.zeros((1, n + 1), dtype=bool)
-    for t in stops:
+    for t in as_indices(list(stops) if isinstance(stops, Set) else stops, "stops"):
         mask[0, _time(t, n, "stop time t", no_stop=False)] = True
-    mask[0, n] = no_stop
+    mask[0, n] = check_flag(no_stop, "no_stop")
     if not mask.any():
         raise InvalidArgumentError("the e-stop choice set is empty")
     return mask
@@ -151,11 +160,13 @@ def delay_masks(
         >>> r.tolist(), h.tolist()
         ([[True, True, True, True]], [[False, False, True, True]])
     """
-    n = as_int(length, "length")
-    d = _time(delay, max(n, 1), "delay d", no_stop=True)
-    every = estop_masks(n, range(n))
-    late = estop_masks(n, range(d, n))
-    return (late, every) if robot_assumes_delay else (every, late)
+    n = _length(length)
+    d = _time(delay, n, "delay d", no_stop=True)
+    every = np.ones((1, n + 1), dtype=bool)
+    late = every.copy()
+    late[0, :d] = False  # stops t < d are too early for the human; "no stop" stays
+    swap = check_flag(robot_assumes_delay, "robot_assumes_delay")
+    return (late, every) if swap else (every, late)
 
 
 ESTOP = register_feedback(

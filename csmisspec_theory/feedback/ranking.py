@@ -30,7 +30,16 @@ from csmisspec_theory.errors import InvalidArgumentError, UndefinedMeasureError
 from csmisspec_theory.feedback.demonstration import EVALUATION_TOL
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
 from csmisspec_theory.models import OptimalHuman
-from csmisspec_theory.validation import as_int, check_beta, check_pair_masks
+from csmisspec_theory.validation import (
+    as_array,
+    as_int,
+    check_beta,
+    check_flag,
+    check_instance,
+    check_method,
+    check_pair_masks,
+    index_array,
+)
 
 __all__ = ["RANKING", "RankingEvaluation", "evaluate_rankings", "optimal_rankings"]
 
@@ -58,6 +67,7 @@ class RankingEvaluation:
 def _masks(
     problem: ChoiceProblem, robot: npt.ArrayLike, human: npt.ArrayLike
 ) -> tuple[BoolArray, BoolArray]:
+    check_instance(problem, ChoiceProblem, "problem")
     return check_pair_masks(robot, human, problem.size)
 
 
@@ -98,13 +108,21 @@ def optimal_rankings(
     r, h = _masks(problem, robot, human)
     mm = _check_m(m, h)
     model = OptimalHuman(EVALUATION_TOL) if human_model is None else human_model
+    check_method(model, "human_model", "choose")
     left_r, left_h = r.copy(), h.copy()
     rows = np.arange(r.shape[0])
     out = np.empty((r.shape[0], mm), dtype=np.intp)
     for j in range(mm):
         # An exhausted robot set cannot break ties; then every option left counts as "in it".
         r_eff = np.where(np.asarray(left_r.any(axis=1), dtype=bool)[:, None], left_r, left_h)
-        out[:, j] = model.choose(problem.true_values, r_eff, left_h)
+        pick = index_array(model.choose(problem.true_values, r_eff, left_h),
+                           "human_model.choose(...)", problem.size)  # fmt: skip
+        if pick.shape != rows.shape or not left_h[rows, pick].all():
+            raise InvalidArgumentError(
+                f"human_model chose {pick.tolist()} at stage {j + 1}: one option per tuple, "
+                "from the options left in C_H"
+            )
+        out[:, j] = pick
         left_r[rows, out[:, j]] = False
         left_h[rows, out[:, j]] = False
     return out
@@ -157,10 +175,10 @@ def evaluate_rankings(
     if rankings is None:
         ranks = optimal_rankings(problem, r, h, mm)
     else:
-        ranks = np.asarray(rankings)
-        if ranks.shape != (r.shape[0], mm) or not np.issubdtype(ranks.dtype, np.integer):
+        ranks = as_array(rankings, "rankings")
+        if ranks.shape != (r.shape[0], mm) or ranks.dtype.kind not in "iu":
             raise InvalidArgumentError(
-                f"rankings must be ({r.shape[0]}, {mm}) integer master indices, got {ranks!r}"
+                f"rankings must be ({r.shape[0]}, {mm}) integer master indices, got {ranks!r:.80}"
             )
         ranks = ranks.astype(np.intp)
         for p, row in enumerate(ranks.tolist()):
@@ -187,7 +205,7 @@ def evaluate_rankings(
         beliefs_r,
         problem.planner,
         problem.theta_star,
-        keep_probs=keep_probs,
+        keep_probs=check_flag(keep_probs, "keep_probs"),
     )
     return RankingEvaluation(batch=batch, rankings=ranks, stage_codes=stages)
 

@@ -30,11 +30,20 @@ from csmisspec_theory.feedback.correction import pred_table
 from csmisspec_theory.feedback.demonstration import EVALUATION_TOL
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
 from csmisspec_theory.models import BoltzmannRobot, OptimalHuman
-from csmisspec_theory.validation import as_int, check_beta, float_array
+from csmisspec_theory.validation import (
+    as_int,
+    check_beta,
+    check_instance,
+    check_pair_masks,
+    check_size,
+    float_array,
+    index_array,
+)
 from csmisspec_theory.worlds.gridworld import Cell, Gridworld, planner_for
 from csmisspec_theory.worlds.gridworld.world import check_thetas
 
 __all__ = [
+    "MAX_MOVES",
     "WORLD_STATE",
     "GroundedRobot",
     "cell_values",
@@ -47,14 +56,18 @@ FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 IntArray = npt.NDArray[np.intp]
 
+MAX_MOVES = 100_000
+"""The most moves ``T`` of a world-state episode: the DP costs ``O(T · S · 9 · K)``."""
 
-def _moves(world: object, moves: object) -> tuple[Gridworld, int]:
+
+def _moves(world: object, moves: object, name: str = "moves") -> tuple[Gridworld, int]:
     if not isinstance(world, Gridworld):
         raise InvalidTypeError(f"world must be a Gridworld, got {type(world).__name__}")
-    t = as_int(moves, "moves")
+    what = "moves" if name == "moves" else f"{name}: moves"
+    t = as_int(moves, name)
     if t < 1:
-        raise InvalidArgumentError(f"moves must be an integer >= 1, got {t}")
-    return world, t
+        raise InvalidArgumentError(f"{what} must be an integer >= 1, got {t}")
+    return world, check_size(t, what, limit=MAX_MOVES)
 
 
 def _best(world: Gridworld, moves: int, thetas: FloatArray) -> FloatArray:
@@ -80,7 +93,7 @@ def reachable_cells(world: Gridworld, moves: int) -> list[Cell]:
     """The cells where an episode of ``moves`` moves can end, in row-major order.
 
     Raises:
-        InvalidArgumentError: For ``moves < 1``.
+        InvalidArgumentError: For ``moves`` outside ``1..MAX_MOVES``.
         InvalidTypeError: For a world that is not a :class:`Gridworld`.
 
     Examples:
@@ -100,11 +113,14 @@ def cell_values(world: Gridworld, moves: int, thetas: npt.ArrayLike) -> FloatArr
     ``i``-th reachable cell.
 
     Raises:
-        InvalidArgumentError: For ``moves < 1`` or bad ``thetas`` ``(M, 3)``.
+        InvalidArgumentError: For ``moves`` outside ``1..MAX_MOVES`` or bad ``thetas``
+            ``(M, 3)``.
     """
     w, t = _moves(world, moves)
-    best = _best(w, t, check_thetas(thetas, "thetas"))
-    out: FloatArray = best[:, np.isfinite(best[0])]
+    th = check_thetas(thetas, "thetas")
+    best = _best(w, t, th)
+    reachable = np.isfinite(best[0] if th.shape[0] else _best(w, t, np.zeros((1, 3)))[0])
+    out: FloatArray = best[:, reachable]  # (0, n) for no parameters
     return out
 
 
@@ -131,11 +147,15 @@ class GroundedRobot:
         self, values: FloatArray, members: BoolArray, chosen: IntArray, prior: Prior
     ) -> BeliefBatch:
         """Boltzmann posteriors over the robot's own values (``values`` is ignored)."""
+        check_instance(prior, Prior, "prior")
+        values = float_array(values, "values", 2)
         if self.values.shape != values.shape:
             raise InvalidArgumentError(
                 f"the robot's values have shape {self.values.shape}, the problem's {values.shape}"
             )
-        return posterior_values_batch(self.values, members, chosen, prior, self.beta)
+        r, _ = check_pair_masks(members, members, values.shape[1])
+        c = index_array(chosen, "chosen", values.shape[1])
+        return posterior_values_batch(self.values, r, c, prior, self.beta)
 
 
 def world_state_problem(
@@ -157,11 +177,11 @@ def world_state_problem(
         ``(problem, robot_model, robot_mask, human_mask)``; masks ``(1, n)``.
 
     Raises:
-        InvalidArgumentError: For ``t_robot`` or ``t_human`` below 1, or a bad prior,
-            ``theta_star`` or ``beta``.
+        InvalidArgumentError: For ``t_robot`` or ``t_human`` outside ``1..MAX_MOVES``, or a bad
+            prior, ``theta_star`` or ``beta``.
     """
-    w, t_r = _moves(world, t_robot)
-    t_h = _moves(w, t_human)[1]
+    w, t_r = _moves(world, t_robot, "t_robot")
+    t_h = _moves(w, t_human, "t_human")[1]
     if not isinstance(prior, Prior) or prior.dim != 3:
         raise InvalidTypeError("prior must be a Prior over (w_lava, w_goal, w_alive)")
     t_star = check_thetas(theta_star, "theta_star", single=True)
