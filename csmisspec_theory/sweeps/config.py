@@ -35,11 +35,13 @@ from typing import Any
 
 from csmisspec_theory.core.choices import PAPER_CLASSES
 from csmisspec_theory.errors import CsMisspecError, InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.validation import is_real
+from csmisspec_theory.validation import as_path, check_beta, check_instance, check_size
 from csmisspec_theory.worlds.gridworld import PAPER_SEEDS
+from csmisspec_theory.worlds.gridworld.prior import MAX_PRIOR_POINTS
 
 __all__ = [
     "FACTORS",
+    "MAX_TASKS",
     "PLANNED_FACTORS",
     "SweepConfig",
     "load_config",
@@ -50,6 +52,9 @@ World = int | str
 """A world factor's value: a paper world index (``0`` … ``3``) or a lava file's path."""
 
 _MAX_TUPLES_PER_TASK = 1_000_000
+
+MAX_TASKS = 100_000
+"""The most tasks a sweep may hold (planning them is a Python loop; use larger tasks)."""
 
 
 def _int(value: Any, where: str, *, minimum: int) -> int:
@@ -69,8 +74,8 @@ def _world(value: Any, where: str) -> World:
         raise InvalidArgumentError(
             f"{where} must be a paper world index 0 to {len(PAPER_SEEDS) - 1}, got {value}"
         )
-    if isinstance(value, str) and not value.strip():
-        raise InvalidArgumentError(f"{where} must be a lava file path, got an empty string")
+    if isinstance(value, str):
+        as_path(value.strip(), where)  # non-empty, no NUL
     return value
 
 
@@ -82,16 +87,12 @@ def _class(value: Any, where: str) -> str:
 
 
 def _beta(value: Any, where: str) -> float:
-    if not is_real(value):
-        raise InvalidTypeError(f"{where} must be a real number, got {value!r}")
-    b = float(value)
-    if math.isnan(b) or b < 0:
-        raise InvalidArgumentError(f"{where} must be a non-negative number or inf, got {value!r}")
-    return b
+    return check_beta(value, where)
 
 
 def _k(value: Any, where: str) -> int:
-    return _int(value, where, minimum=3)
+    _int(value, where, minimum=3)
+    return check_size(value, where, low=3, limit=MAX_PRIOR_POINTS)
 
 
 def _seed(value: Any, where: str) -> int:
@@ -196,7 +197,14 @@ class SweepConfig:
             )
         if not isinstance(self.output, str | Path) or not str(self.output).strip():
             raise InvalidTypeError(f"sweep.output must be a folder path, got {self.output!r}")
-        object.__setattr__(self, "base", Path(self.base))
+        as_path(self.output, "sweep.output")
+        object.__setattr__(self, "base", as_path(self.base, "base"))
+        tasks = self.cells * self.tasks_per_cell
+        if tasks > MAX_TASKS:
+            raise InvalidArgumentError(
+                f"the sweep has {tasks:,} tasks, over the limit of {MAX_TASKS:,}; raise "
+                "sweep.tuples_per_task or shrink the grid"
+            )
 
     @property
     def folder(self) -> Path:
@@ -225,7 +233,8 @@ class SweepConfig:
         sweep.
         """
         grid: dict[str, Any] = {
-            name: list(getattr(self, f.attribute)) for name, f in FACTORS.items()
+            name: [_json_value(v) for v in getattr(self, f.attribute)]
+            for name, f in FACTORS.items()
         }
         lava = {}
         for w in self.worlds:
@@ -248,8 +257,13 @@ class SweepConfig:
     @property
     def config_hash(self) -> str:
         """SHA-256 of :meth:`identity` as canonical JSON: a sweep's fingerprint."""
-        text = json.dumps(self.identity(), sort_keys=True, separators=(",", ":"))
+        text = json.dumps(self.identity(), sort_keys=True, separators=(",", ":"), allow_nan=False)
         return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _json_value(value: Any) -> Any:
+    """A factor value for strict JSON: ``β = inf`` as the string ``"inf"``."""
+    return "inf" if isinstance(value, float) and math.isinf(value) else value
 
 
 def _factor_values(factor: Factor, raw: Any) -> tuple[Any, ...]:
@@ -287,6 +301,7 @@ def parse_config(data: Mapping[str, Any], *, base: Path = Path(".")) -> SweepCon
         ...
         csmisspec_theory.errors.InvalidArgumentError: grid: unknown factor 'colour'; known factors: world class beta k seed
     """  # noqa: E501
+    check_instance(data, Mapping, "data (the parsed TOML)")
     unknown = sorted(set(data) - {"sweep", "grid"})
     if unknown:
         raise InvalidArgumentError(
@@ -325,7 +340,7 @@ def load_config(path: str | Path) -> SweepConfig:
             starts with the file's name).
         InvalidTypeError: For a field of the wrong type (likewise).
     """
-    p = Path(path)
+    p = as_path(path)
     try:
         text = p.read_text(encoding="utf-8")
     except OSError as exc:

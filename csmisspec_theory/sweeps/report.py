@@ -11,6 +11,7 @@ sweep (without the paper's columns: a sweep is not the paper's setting).
 from __future__ import annotations
 
 import importlib
+import shutil
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -23,6 +24,7 @@ from csmisspec_theory.reproduction.formats import csv_table, markdown_table
 from csmisspec_theory.reproduction.statistics import summary_stats
 from csmisspec_theory.sweeps.config import FACTORS
 from csmisspec_theory.sweeps.storage import DATA, MANIFEST, read_manifest
+from csmisspec_theory.validation import as_path, check_flag
 
 __all__ = ["SweepReport", "load_results", "sweep_report"]
 
@@ -42,14 +44,23 @@ def load_results(folder: str | Path) -> Any:
     require("pandas", "sweep", "sweep reports")
     require("pyarrow", "sweep", "sweep reports")
     ds = importlib.import_module("pyarrow.dataset")
-    root = Path(folder)
+    pa = importlib.import_module("pyarrow")
+    root = as_path(folder, "folder")
     if read_manifest(root) is None:
         raise InvalidArgumentError(f"{str(root)!r} holds no sweep ({MANIFEST} is missing)")
     files = sorted(str(p) for p in (root / DATA).glob("part-*.parquet"))
     if not files:
         raise InvalidArgumentError(f"{str(root)!r} holds no finished task yet")
-    frame = ds.dataset(files, format="parquet").to_table().to_pandas()
+    try:
+        frame = ds.dataset(files, format="parquet").to_table().to_pandas()
+    except (pa.ArrowException, OSError) as exc:
+        raise InvalidArgumentError(
+            f"{str(root)!r}: a task file is not a sweep's Parquet file ({exc})"
+        ) from None
     order = [*FACTORS, "tuple_id"]
+    missing = [c for c in [*order, *MEASURES] if c not in frame.columns]
+    if missing:
+        raise InvalidArgumentError(f"{str(root)!r}: the task files lack the columns {missing}")
     return frame.sort_values(order, kind="stable").reset_index(drop=True)
 
 
@@ -135,6 +146,27 @@ def _figures(frame: Any, out: Path) -> list[str]:
     return written
 
 
+def _write(tables: dict[str, Any], frame: Any, dest: Path, *, figures: bool) -> list[str]:
+    """Write the tables (and figures) into ``dest``; a failure removes a ``dest`` it created."""
+    created = not dest.exists()
+    files: list[str] = []
+    try:
+        dest.mkdir(parents=True, exist_ok=True)
+        for name, table in tables.items():
+            headers = [str(c) for c in table.columns]
+            rows = table.to_numpy().tolist()
+            (dest / f"{name}.csv").write_text(csv_table(headers, rows), encoding="utf-8")
+            (dest / f"{name}.md").write_text(markdown_table(headers, rows), encoding="utf-8")
+            files += [f"{name}.csv", f"{name}.md"]
+        if figures:
+            files += _figures(frame, dest)
+    except BaseException:
+        if created:
+            shutil.rmtree(dest, ignore_errors=True)
+        raise
+    return files
+
+
 def sweep_report(
     folder: str | Path, *, out: str | Path | None = None, write: bool = True, figures: bool = True
 ) -> SweepReport:
@@ -150,10 +182,19 @@ def sweep_report(
         The tables, the row count, whether the sweep is complete, the files written.
 
     Raises:
-        InvalidArgumentError: When ``folder`` holds no sweep or no finished task.
+        InvalidArgumentError: When ``folder`` holds no sweep or no finished task, or ``out``
+            is a file.
         MissingExtraError: When pandas/pyarrow (or matplotlib, for figures) is missing.
+
+    A report that fails while writing removes the folder it created.
     """
-    root = Path(folder)
+    root = as_path(folder, "folder")
+    dest = as_path(out, "out") if out is not None else root / "report"
+    write, figures = check_flag(write, "write"), check_flag(figures, "figures")
+    if write and dest.exists() and not dest.is_dir():
+        raise InvalidArgumentError(f"out {str(dest)!r} exists and is not a folder")
+    if write and figures:
+        require("matplotlib", "figures", "sweep report figures")
     frame = load_results(root)
     manifest = read_manifest(root)
     assert manifest is not None  # load_results checked it
@@ -165,17 +206,6 @@ def sweep_report(
         "table4_regret": _paper_table(frame, "regret", ["A3", "B2", "B3"],
                                       ["mean", "std", "max", "min"]),
     }  # fmt: skip
-    files: list[str] = []
-    if write:
-        dest = Path(out) if out is not None else root / "report"
-        dest.mkdir(parents=True, exist_ok=True)
-        for name, table in tables.items():
-            headers = [str(c) for c in table.columns]
-            rows = table.to_numpy().tolist()
-            (dest / f"{name}.csv").write_text(csv_table(headers, rows), encoding="utf-8")
-            (dest / f"{name}.md").write_text(markdown_table(headers, rows), encoding="utf-8")
-            files += [f"{name}.csv", f"{name}.md"]
-        if figures:
-            files += _figures(frame, dest)
+    files = _write(tables, frame, dest, figures=figures) if write else []
     complete = len(frame) == int(manifest.get("rows", -1))
     return SweepReport(tables, len(frame), complete, files)

@@ -39,7 +39,7 @@ from typing import Any, Literal, TextIO
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.errors import InvalidArgumentError, require
+from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, require
 from csmisspec_theory.sweeps.config import SweepConfig
 from csmisspec_theory.sweeps.storage import (
     done_tasks,
@@ -47,6 +47,7 @@ from csmisspec_theory.sweeps.storage import (
     write_task,
 )
 from csmisspec_theory.sweeps.tasks import TaskSpec, compute_task, plan_tasks
+from csmisspec_theory.validation import check_instance, check_method, check_real
 
 __all__ = ["SweepRun", "run_sweep"]
 
@@ -207,7 +208,13 @@ def run_sweep(
     Raises:
         InvalidArgumentError: For a folder holding another sweep, bad options, or a lava file
             that cannot be read (nothing is written).
+        InvalidTypeError: For a ``config`` that is not a :class:`SweepConfig`, a ``stream``
+            without ``write``, or a ``client`` that is not a ``distributed.Client``.
         MissingExtraError: When pyarrow, or distributed for a cluster run, is not installed.
+
+    Every argument is checked before the folder is touched, so a refused call writes nothing.
+    A run that fails later keeps its manifest and finished tasks (rerun to resume); a folder
+    whose run finished no task yet may be taken by another config.
 
     Examples:
         >>> import tempfile
@@ -221,7 +228,8 @@ def run_sweep(
         ((2, 10), (2, 0))
     """
     require("pyarrow", "sweep", "sweeps")
-    if progress not in ("auto", "bar", "lines", "none"):
+    check_instance(config, SweepConfig, "config")
+    if not isinstance(progress, str) or progress not in ("auto", "bar", "lines", "none"):
         raise InvalidArgumentError(
             f"progress must be 'auto', 'bar', 'lines' or 'none', got {progress!r}"
         )
@@ -233,11 +241,44 @@ def run_sweep(
         raise InvalidArgumentError(f"max_tasks must be an integer ≥ 0, got {max_tasks!r}")
     if scheduler is not None and workers is not None:
         raise InvalidArgumentError("give a scheduler address or a worker count, not both")
+    if scheduler is not None and not isinstance(scheduler, str):
+        raise InvalidTypeError(f"scheduler must be an address string, got {scheduler!r:.60}")
+    if stream is not None:
+        check_method(stream, "stream", "write", "flush")
+    report_every = check_real(report_every, "report_every", low=0.0, allow_inf=True)
     distributed_run = client is not None or scheduler is not None or workers != 0
     if distributed_run:
         require("distributed", "sweep", "sweeps")
+    if client is not None:
+        check_instance(client, importlib.import_module("distributed").Client, "client")
     tasks = plan_tasks(config)
-    folder = prepare_folder(config, tasks)
+    with contextlib.ExitStack() as stack:
+        # A given client or scheduler is connected first: a bad address touches no folder.
+        remote = None
+        if client is not None or scheduler is not None:
+            remote = stack.enter_context(_client(client, scheduler, workers))
+        folder = prepare_folder(config, tasks)
+        return _run(config, tasks, folder, stack, remote, workers, max_tasks,
+                    progress, stream, report_every)  # fmt: skip
+
+
+def _run(
+    config: SweepConfig,
+    tasks: list[TaskSpec],
+    folder: Path,
+    stack: contextlib.ExitStack,
+    remote: Any,
+    workers: int | None,
+    max_tasks: int | None,
+    progress: Progress,
+    stream: TextIO | None,
+    report_every: float,
+) -> SweepRun:
+    """The run in a prepared folder, on ``remote`` (a client) or a local cluster or in-process.
+
+    ``stack`` owns the client and the stream of results: leaving it cancels what is in flight,
+    then closes a cluster this call started.
+    """
     done = done_tasks(folder)
     known = {t.key for t in tasks}
     skipped = len(done & known)
@@ -246,22 +287,23 @@ def run_sweep(
         todo = todo[:max_tasks]
     out = stream if stream is not None else sys.stderr
     computed = rows = 0
-    with contextlib.ExitStack() as stack:
-        if distributed_run and todo:
-            results = _on_client(stack.enter_context(_client(client, scheduler, workers)), todo)
-        else:
-            results = _in_process(todo)
-        stack.enter_context(contextlib.closing(results))  # cancels what is in flight on exit
-        reporter = _Reporter(len(tasks), skipped, progress, out, report_every)
-        t0 = time.perf_counter()  # after a local cluster has started
-        try:
-            for spec, cols in results:
-                rows += write_task(folder, spec, cols)
-                computed += 1
-                reporter.advance()
-        finally:
-            reporter.close()
-        seconds = time.perf_counter() - t0
+    if remote is not None and todo:
+        results = _on_client(remote, todo)
+    elif workers != 0 and todo:
+        results = _on_client(stack.enter_context(_client(None, None, workers)), todo)
+    else:
+        results = _in_process(todo)
+    stack.enter_context(contextlib.closing(results))  # cancels what is in flight on exit
+    reporter = _Reporter(len(tasks), skipped, progress, out, report_every)
+    t0 = time.perf_counter()  # after a local cluster has started
+    try:
+        for spec, cols in results:
+            rows += write_task(folder, spec, cols)
+            computed += 1
+            reporter.advance()
+    finally:
+        reporter.close()
+    seconds = time.perf_counter() - t0
     remaining = len(known - done_tasks(folder))
     return SweepRun(folder, len(tasks), skipped, computed, remaining, rows, seconds)
 
@@ -281,7 +323,7 @@ class _client:  # noqa: N801 - a context manager used like a function
         if self.scheduler is not None:
             try:
                 c = Client(self.scheduler, timeout="10s")
-            except OSError as exc:
+            except (OSError, ValueError) as exc:  # unreachable, or not an address
                 raise InvalidArgumentError(
                     f"cannot reach the dask scheduler at {self.scheduler!r}: {exc}"
                 ) from None

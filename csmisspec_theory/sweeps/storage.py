@@ -5,6 +5,7 @@ from __future__ import annotations
 import importlib
 import json
 import os
+import shutil
 import uuid
 from pathlib import Path
 from typing import Any
@@ -15,6 +16,7 @@ import numpy.typing as npt
 from csmisspec_theory.errors import InvalidArgumentError
 from csmisspec_theory.sweeps.config import FACTORS, SweepConfig
 from csmisspec_theory.sweeps.tasks import Columns, TaskSpec
+from csmisspec_theory.validation import as_path, check_instance
 from csmisspec_theory.version import __version__
 
 __all__ = ["DATA", "MANIFEST", "done_tasks", "prepare_folder", "read_manifest", "write_task"]
@@ -34,7 +36,7 @@ def _task_file(folder: Path, key: str) -> Path:
 
 def done_tasks(folder: Path) -> set[str]:
     """The keys of the tasks whose Parquet file exists in ``folder`` (complete by construction)."""
-    data = Path(folder) / DATA
+    data = as_path(folder, "folder") / DATA
     if not data.is_dir():
         return set()
     return {p.name[5:-8] for p in data.glob("part-*.parquet")}
@@ -46,7 +48,7 @@ def read_manifest(folder: Path) -> dict[str, Any] | None:
     Raises:
         InvalidArgumentError: When the manifest exists but is not a sweep's.
     """
-    path = folder / MANIFEST
+    path = as_path(folder, "folder") / MANIFEST
     if not path.exists():
         return None
     try:
@@ -68,23 +70,46 @@ def _write_atomic(path: Path, write: Any) -> None:
             tmp.unlink()
 
 
+def _no_result(folder: Path) -> bool:
+    """Whether ``folder`` holds a manifest and nothing else (an empty or stale data folder)."""
+    data = folder / DATA
+    others = {p.name for p in folder.iterdir()} - {MANIFEST, DATA}
+    return not others and (not data.exists() or (data.is_dir() and not any(
+        not p.name.endswith(".tmp") for p in data.iterdir())))  # fmt: skip
+
+
+def _clear_empty_sweep(folder: Path) -> None:
+    """Remove the manifest and the data folder of a sweep that finished no task."""
+    (folder / MANIFEST).unlink()
+    if (folder / DATA).is_dir():
+        shutil.rmtree(folder / DATA)
+
+
 def prepare_folder(config: SweepConfig, tasks: list[TaskSpec]) -> Path:
     """Check the results folder, then create it and its manifest if new.
 
-    Every check runs before anything is written, so a refused folder is left untouched.
+    Every check runs before anything is written, so a refused folder is left untouched. A
+    folder holding only the manifest of a sweep that finished no task holds no results:
+    another config may take it (the manifest is replaced), so a failed first run does not
+    block its folder.
 
     Returns:
         The folder.
 
     Raises:
         InvalidArgumentError: When the folder holds a different sweep's results (its stored
-            config hash differs), or files that are not a sweep's, or is not a folder.
+            config hash differs and a task of it is done), or files that are not a sweep's, or
+            is not a folder.
     """
+    check_instance(config, SweepConfig, "config")
     folder = config.folder
     digest = config.config_hash
     if folder.exists() and not folder.is_dir():
         raise InvalidArgumentError(f"output {str(folder)!r} exists and is not a folder")
     manifest = read_manifest(folder) if folder.exists() else None
+    if manifest is not None and manifest["config_hash"] != digest and _no_result(folder):
+        manifest = None  # another sweep's folder with no result yet: take it over
+        _clear_empty_sweep(folder)
     if manifest is not None and manifest["config_hash"] != digest:
         raise InvalidArgumentError(
             f"output {str(folder)!r} holds a different sweep's results (config hash "
@@ -107,7 +132,9 @@ def prepare_folder(config: SweepConfig, tasks: list[TaskSpec]) -> Path:
         }
         _write_atomic(
             folder / MANIFEST,
-            lambda p: p.write_text(json.dumps(record, indent=2) + "\n", encoding="utf-8"),
+            lambda p: p.write_text(
+                json.dumps(record, indent=2, allow_nan=False) + "\n", encoding="utf-8"
+            ),
         )
     for stale in (folder / DATA).glob(".*.tmp"):  # a client killed mid-write
         stale.unlink()

@@ -18,10 +18,13 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from csmisspec_theory.core.choices import PAPER_CLASSES
 from csmisspec_theory.core.sampling import sample_tuples
-from csmisspec_theory.errors import InvalidArgumentError
+from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.sweeps.config import SweepConfig, World
-from csmisspec_theory.validation import TIE_TOL
+from csmisspec_theory.validation import TIE_TOL, as_int, check_beta, check_instance, check_size
+from csmisspec_theory.worlds.gridworld import PAPER_SEEDS
+from csmisspec_theory.worlds.gridworld.prior import MAX_PRIOR_POINTS
 
 __all__ = ["Columns", "TaskSpec", "compute_task", "plan_tasks"]
 
@@ -59,6 +62,25 @@ class TaskSpec:
     start: int
     count: int
 
+    def __post_init__(self) -> None:
+        for name in ("key", "world"):
+            if not isinstance(getattr(self, name), str):
+                raise InvalidTypeError(f"TaskSpec.{name} must be a string")
+        if (self.paper_world is None) == (self.lava is None):
+            raise InvalidArgumentError("TaskSpec needs exactly one of paper_world and lava")
+        if self.paper_world is not None:
+            check_size(self.paper_world, "TaskSpec.paper_world", low=0, limit=len(PAPER_SEEDS) - 1)
+        elif not isinstance(self.lava, tuple):
+            raise InvalidTypeError("TaskSpec.lava must be a grid as nested tuples")
+        if self.cls not in [str(c) for c in PAPER_CLASSES]:
+            raise InvalidArgumentError(f"TaskSpec.cls must be a paper class, got {self.cls!r}")
+        check_beta(self.beta, "TaskSpec.beta")
+        check_size(self.k, "TaskSpec.k", low=3, limit=MAX_PRIOR_POINTS)
+        for name in ("seed", "chunk", "start"):
+            if as_int(getattr(self, name), f"TaskSpec.{name}") < 0:
+                raise InvalidArgumentError(f"TaskSpec.{name} must be at least 0")
+        check_size(self.count, "TaskSpec.count", limit=10**9)
+
     def entropy(self) -> list[int]:
         """The task's ``SeedSequence`` entropy: a digest of its draw's factors and chunk."""
         world = (
@@ -83,6 +105,7 @@ def plan_tasks(config: SweepConfig) -> list[TaskSpec]:
     """
     from csmisspec_theory.worlds.gridworld import load_lava
 
+    check_instance(config, SweepConfig, "config")
     lava: dict[str, tuple[tuple[float, ...], ...]] = {}
     for w in config.worlds:
         if isinstance(w, str):
@@ -167,6 +190,7 @@ def compute_task(spec: TaskSpec) -> Columns:
     """
     from csmisspec_theory.reproduction.setup import evaluate_setup, pair_masks
 
+    check_instance(spec, TaskSpec, "spec")
     setup = _setup(spec)
     rng = np.random.default_rng(np.random.SeedSequence(spec.entropy()))
     pairs = sample_tuples(setup.values, spec.cls, spec.count, rng, tol=TIE_TOL)
