@@ -65,7 +65,7 @@ def _arrays() -> st.SearchStrategy[Any]:
     return build()
 
 
-_JUNK: st.SearchStrategy[Any] = st.one_of(
+JUNK: st.SearchStrategy[Any] = st.one_of(
     _SCALARS,
     _arrays(),
     st.lists(_SCALARS, max_size=3),
@@ -97,53 +97,67 @@ _JUNK: st.SearchStrategy[Any] = st.one_of(
 # --- results must be finite ---------------------------------------------------------------
 
 
-def _assert_finite(result: Any, where: str, depth: int = 0) -> None:
-    """Every number in ``result`` is finite (recursing through containers and records)."""
+def assert_finite(result: Any, where: str, depth: int = 0, *, log_space: bool = False) -> None:
+    """Every number in ``result`` is finite (recursing through containers and records).
+
+    ``log_space``: the result holds log-probabilities, where ``-inf`` (an impossible event) and
+    ``+inf`` (a log Bayes factor against an impossible hypothesis) are documented values; only
+    NaN is refused.
+    """
     if depth > 4 or result is None or isinstance(result, str | bytes | bool):
         return
     if isinstance(result, int | np.integer):
         return  # integers are finite (a Python int may be too large for a float)
     if isinstance(result, float | np.floating):
-        assert math.isfinite(float(result)), f"{where}: non-finite result {result!r}"
+        ok = not math.isnan(float(result)) if log_space else math.isfinite(float(result))
+        assert ok, f"{where}: non-finite result {result!r}"
         return
     if isinstance(result, np.ndarray):
         if result.dtype.kind in "iuf":
-            assert np.all(np.isfinite(result)), f"{where}: non-finite entries in the result"
+            ok = bool(not np.any(np.isnan(result)) if log_space else np.all(np.isfinite(result)))
+            assert ok, f"{where}: non-finite entries in the result"
         return
+    deeper = functools.partial(assert_finite, where=where, depth=depth + 1, log_space=log_space)
     if isinstance(result, list | tuple):
         for item in result[:50]:
-            _assert_finite(item, where, depth + 1)
+            deeper(item)
         return
     if isinstance(result, dict):
         for item in list(result.values())[:50]:
-            _assert_finite(item, where, depth + 1)
+            deeper(item)
         return
     if isinstance(result, cs.Prior):
-        _assert_finite(np.asarray(result.weights), where, depth + 1)
-        _assert_finite(np.asarray(result.thetas), where, depth + 1)
+        deeper(np.asarray(result.weights))
+        deeper(np.asarray(result.thetas))
         return
     if isinstance(result, cs.Belief | cs.BeliefBatch):
-        _assert_finite(np.asarray(result.probs), where, depth + 1)
-        _assert_finite(np.asarray(result.thetas), where, depth + 1)
+        deeper(np.asarray(result.probs))
+        deeper(np.asarray(result.thetas))
         return
     if isinstance(result, cs.Trajectory):
-        _assert_finite(np.asarray(result.features), where, depth + 1)
+        deeper(np.asarray(result.features))
         return
     if dataclasses.is_dataclass(result) and not isinstance(result, type):
         for f in dataclasses.fields(result):
-            if f.name == "beta" and getattr(result, f.name) == math.inf:
-                continue  # β = +inf is the documented rational human, not an overflow
-            _assert_finite(getattr(result, f.name), where, depth + 1)
+            if f.name in INFINITE_OK:
+                continue  # a documented +inf echoed from the input, not an overflow
+            deeper(getattr(result, f.name))
 
 
-def _outcome(
-    fn: Callable[..., Any], *args: Any, check: bool = True, **kwargs: Any
+INFINITE_OK = {"beta", "betas", "tol"}
+"""Record fields that echo an input where ``+inf`` is a documented value: ``β = ∞`` (the
+optimal human) and ``tol = ∞`` (every value ties; ``validation.check_tol``)."""
+
+
+def outcome(
+    fn: Callable[..., Any], *args: Any, check: bool | str = True, **kwargs: Any
 ) -> BaseException | None:
     """Call ``fn``; return the package error it raised, or ``None`` after checking finiteness.
 
     Any exception that is not a :class:`CsMisspecError` fails the test (re-raised with the
     call named). ``check=False`` skips the finiteness check, for functions that return the
-    caller's own choices untouched (a NaN is a valid hashable choice).
+    caller's own choices untouched (a NaN is a valid hashable choice); ``check="log"`` allows
+    the infinities of log-probabilities (see :func:`assert_finite`).
     """
     where = f"{getattr(fn, '__qualname__', fn)}(args={args!r:.200}, kwargs={kwargs!r:.200})"
     try:
@@ -154,7 +168,7 @@ def _outcome(
         raise AssertionError(f"{where} raised a raw {type(exc).__name__}: {exc}") from exc
     else:
         if check:
-            _assert_finite(result, where)
+            assert_finite(result, where, log_space=check == "log")
         return None
     assert str(error), f"{where}: the package error has no message"
     return error
@@ -164,7 +178,7 @@ def _outcome(
 
 
 @functools.cache
-def _ctx() -> dict[str, Any]:
+def ctx() -> dict[str, Any]:
     world = cs.Gridworld(np.array([[0.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]]), horizon=5)
     prior = cs.circle_prior(8)
     master = cs.master_choice_set(world, prior)
@@ -195,6 +209,29 @@ def _sampler(rng: np.random.Generator) -> tuple[tuple[str], tuple[str, str]]:
 
 Target = tuple[Callable[..., Any], Callable[[dict[str, Any]], tuple[list[Any], dict[str, Any]]]]
 
+
+@dataclasses.dataclass(frozen=True)
+class R:
+    """A baseline value, resolved when a call is built: ``make()``, or else ``ctx()[key]``."""
+
+    key: str
+    make: Callable[[], Any] | None = None
+
+
+def target(fn: Callable[..., Any], *args: Any, **kwargs: Any) -> Target:
+    """A target: ``fn`` and its valid call (``R`` references resolved from the context)."""
+
+    def build(c: dict[str, Any]) -> tuple[list[Any], dict[str, Any]]:
+        def get(v: Any) -> Any:
+            if not isinstance(v, R):
+                return v
+            return v.make() if v.make is not None else c[v.key]
+
+        return [get(a) for a in args], {k: get(v) for k, v in kwargs.items()}
+
+    return fn, build
+
+
 TARGETS: dict[str, Target] = {
     "relation": (cs.relation, lambda c: ([["a"], ["a", "b"]], {})),
     "classify": (cs.classify, lambda c: ([["a", "b"], ["a"], {"a": 1.0, "b": 2.0}], {"tol": 0.0})),
@@ -220,7 +257,7 @@ TARGETS: dict[str, Target] = {
         lambda c: ([[(("a",), ("a", "b")), (("a", "b"), ("a",))], [1.0, 1.0]], {}),
     ),
     "SymmetricDistribution.sample": (
-        lambda rng, size: _ctx()["sd"].sample(rng, size),
+        lambda rng, size: ctx()["sd"].sample(rng, size),
         lambda c: ([np.random.default_rng(0), 3], {}),
     ),
     "symmetrized": (
@@ -281,8 +318,8 @@ PASS_THROUGH = {"as_choice_set", "swap", "optimal_choice", "relation"}
 def test_the_valid_baseline_is_accepted_with_finite_results(name: str) -> None:
     """Every target's baseline call is valid: it must not be refused."""
     fn, build = TARGETS[name]
-    args, kwargs = build(_ctx())
-    assert _outcome(fn, *args, **kwargs) is None
+    args, kwargs = build(ctx())
+    assert outcome(fn, *args, **kwargs) is None
 
 
 @pytest.mark.parametrize("name", sorted(TARGETS))
@@ -292,22 +329,22 @@ def test_one_junk_argument_gives_a_package_error_or_finite_results(
 ) -> None:
     """Replace one argument of a valid call by junk: a package error, or finite results."""
     fn, build = TARGETS[name]
-    args, kwargs = build(_ctx())
+    args, kwargs = build(ctx())
     slots = [("arg", i) for i in range(len(args))] + [("kw", k) for k in kwargs]
     kind, key = data.draw(st.sampled_from(slots), label="argument")
-    junk = data.draw(_JUNK, label="junk")
+    junk = data.draw(JUNK, label="junk")
     if kind == "arg":
         args[int(key)] = junk
     else:
         kwargs[str(key)] = junk
-    _outcome(fn, *args, check=name not in PASS_THROUGH, **kwargs)
+    outcome(fn, *args, check=name not in PASS_THROUGH, **kwargs)
 
 
 # --- the issue's samples: each must be a package error ------------------------------------
 
 
 def _samples() -> dict[str, Callable[[], Any]]:
-    c = _ctx()
+    c = ctx()
     rng = np.random.default_rng(0)
     return {
         "relation(1, 2)": lambda: cs.relation(1, 2),
@@ -338,7 +375,7 @@ def _samples() -> dict[str, Callable[[], Any]]:
 @pytest.mark.parametrize("sample", sorted(_samples()))
 def test_the_issues_samples_are_package_errors(sample: str) -> None:
     """Each bad input of the issue's list is refused with the package's own error."""
-    exc = _outcome(_samples()[sample])
+    exc = outcome(_samples()[sample])
     assert isinstance(exc, CsMisspecError), f"{sample} was accepted"
 
 
@@ -361,14 +398,14 @@ def test_the_issues_samples_are_package_errors(sample: str) -> None:
 def test_bad_lava_files_are_package_errors(tmp_path: Path, name: str, content: bytes) -> None:
     path = tmp_path / name
     path.write_bytes(content)
-    assert isinstance(_outcome(cs.load_lava, path), CsMisspecError)
+    assert isinstance(outcome(cs.load_lava, path), CsMisspecError)
 
 
 def test_a_directory_and_a_missing_file_are_package_errors(tmp_path: Path) -> None:
     folder = tmp_path / "grid.csv"
     folder.mkdir()
-    assert isinstance(_outcome(cs.load_lava, folder), CsMisspecError)
-    missing = _outcome(cs.load_lava, tmp_path / "missing.csv")
+    assert isinstance(outcome(cs.load_lava, folder), CsMisspecError)
+    missing = outcome(cs.load_lava, tmp_path / "missing.csv")
     assert isinstance(missing, CsMisspecError)
     assert isinstance(missing, FileNotFoundError)
 
@@ -382,7 +419,7 @@ def test_a_utf8_lava_file_with_a_byte_order_mark_loads(tmp_path: Path) -> None:
 # --- the validators themselves ------------------------------------------------------------
 
 
-@given(junk=_JUNK)
+@given(junk=JUNK)
 def test_float_array_gives_a_finite_real_array_or_a_package_error(junk: Any) -> None:
     """``float_array`` never parses strings or drops imaginary parts; accepted means finite."""
     try:
@@ -403,7 +440,7 @@ def _has_rank(value: Any) -> bool:
     return True
 
 
-@given(junk=_JUNK)
+@given(junk=JUNK)
 def test_as_sequence_refuses_strings_sets_and_mappings(junk: Any) -> None:
     try:
         items = validation.as_sequence(junk, "x")
