@@ -60,9 +60,12 @@ plugins:
             show_root_full_path: false
             show_symbol_type_heading: true
             show_symbol_type_toc: true
+            # Whole signatures, one parameter a line when long: formatted by ruff (the docs
+            # extra installs it; without black or ruff a signature is one unbroken line).
             show_signature_annotations: true
             separate_signature: true
             signature_crossrefs: true
+            line_length: 80
             members_order: source
             merge_init_into_class: true
             filters: ["!^_"]
