@@ -218,15 +218,9 @@ FEEDBACK_TARGETS: dict[str, Target] = {
 }
 """The public entry points of :mod:`csmisspec_theory.feedback`, each from a valid call."""
 
-_CORRECTION = "feedback/correction.py does not validate "
-XFAIL: dict[str, str] = {
-    "pred_table": _CORRECTION + "its world (pred_table(None): AttributeError)",
-    "classify_corrections": _CORRECTION + "pairs or tol (pairs=None, [3], tol=None: TypeError)",
-    "evaluate_corrections": _CORRECTION + "pairs or beta (pairs=None: TypeError; 6e307: overflow)",
-    "log_partition": _CORRECTION + "beta * theta.phi (beta=6e307: inf and overflow warnings)",
-}
-"""Targets with a known escape in a file outside this work: fuzzed, an escape is an xfail
-(not strict: a random run may miss it); :data:`ESCAPES` pins each reproducer strictly."""
+XFAIL: dict[str, str] = {}
+"""Targets with a known escape (an xfail with its reason, counted apart by fuzz_report.py).
+None now: the escapes found in ``feedback/correction.py`` are fixed (:data:`ESCAPES`)."""
 
 ESCAPES: dict[str, Callable[[dict[str, Any]], Any]] = {
     "pred_table(None)": lambda c: correction.pred_table(None),
@@ -244,7 +238,8 @@ ESCAPES: dict[str, Callable[[dict[str, Any]], Any]] = {
         c["world"], c["xi"], [(1, 0)], c["prior"], c["theta_star"], 6e307
     ),
 }
-"""Minimal reproducers of the known escapes (each a strict xfail: fixed, it must be removed)."""
+"""Minimal reproducers of the escapes this suite found in ``feedback/correction.py``, now fixed:
+each must be one of the package's errors (a regression test)."""
 
 
 # --- sweeps -------------------------------------------------------------------------------
@@ -364,10 +359,10 @@ def test_one_junk_argument_gives_a_package_error_or_finite_results(
     outcome(fn, *args, check=check_of(name), **kwargs)
 
 
-@pytest.mark.xfail(strict=True, reason="a known escape outside this work (see XFAIL)")
 @pytest.mark.parametrize("case", sorted(ESCAPES))
-def test_the_known_escapes_outside_this_work_still_escape(case: str) -> None:
-    assert outcome(lambda: ESCAPES[case](ctx())) is not None  # numpy errors raise here
+def test_the_escapes_found_are_package_errors_now(case: str) -> None:
+    with pytest.raises(cs.CsMisspecError):
+        ESCAPES[case](ctx())
 
 
 # --- bad sweep files and folders ------------------------------------------------------------

@@ -87,8 +87,17 @@ class MaskClassification:
         return int(self.code.shape[0])
 
     def where(self, cls: MisspecificationClass | str) -> npt.NDArray[np.bool_]:
-        """Boolean mask of the tuples of class ``cls``, shape ``(P,)``."""
-        mask: npt.NDArray[np.bool_] = self.code == MisspecificationClass(cls).int_code
+        """Boolean mask of the tuples of class ``cls``, shape ``(P,)``.
+
+        Raises:
+            InvalidArgumentError: For a name that is no class.
+        """
+        try:
+            code = MisspecificationClass(cls).int_code
+        except ValueError:
+            names = " ".join(str(c) for c in MisspecificationClass)
+            raise InvalidArgumentError(f"unknown class {cls!r}; expected one of {names}") from None
+        mask: npt.NDArray[np.bool_] = self.code == code
         return mask
 
     def classes(self) -> list[MisspecificationClass]:

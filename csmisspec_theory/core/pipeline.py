@@ -46,6 +46,7 @@ from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
 from csmisspec_theory.validation import (
     TIE_TOL,
+    check_method,
     check_pair_masks,
     check_tol,
     float_array,
@@ -226,6 +227,10 @@ def evaluate(
         raise InvalidTypeError(f"problem must be a ChoiceProblem, got {type(problem).__name__}")
     r, h = check_pair_masks(robot, human, problem.size)
     t = check_tol(tol)
+    check_method(human_model, "human_model", "choose")
+    check_method(robot_model, "robot_model", "beliefs")
+    if reference_model is not None:
+        check_method(reference_model, "reference_model", "beliefs")
     infer_r = robot_model
     infer_h = infer_r if reference_model is None else reference_model
     classify_own = getattr(human_model, "classification", None)
@@ -310,6 +315,7 @@ def case_measures(
     if c.shape != (m.shape[0],) or not np.issubdtype(c.dtype, np.integer):
         raise InvalidArgumentError(f"chosen must be {m.shape[0]} integer master indices, got {c!r}")
     c = c.astype(np.intp)
+    check_method(robot_model, "robot_model", "beliefs")
     if np.any((c < 0) | (c >= problem.size)) or not m[np.arange(m.shape[0]), c].all():
         raise InvalidArgumentError("every chosen element must be a member of its set")
     probs_u, ent_u, means_u, case_of = _beliefs(robot_model, problem, m, c)

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterable
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -36,14 +36,21 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import BeliefBatch, Prior, linear_rewards
 from csmisspec_theory.core.choices import MisspecificationClass
-from csmisspec_theory.core.inference import BACKENDS, default_backend
+from csmisspec_theory.core.inference import BACKENDS, default_backend, scaled_values
 from csmisspec_theory.core.masks import MaskClassification, classification_from_parts
 from csmisspec_theory.core.pipeline import measure
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
 from csmisspec_theory.feedback.estop import check_episode
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
-from csmisspec_theory.validation import TIE_TOL, as_int, check_beta
+from csmisspec_theory.validation import (
+    TIE_TOL,
+    as_int,
+    as_sequence,
+    check_beta,
+    check_instance,
+    check_tol,
+)
 from csmisspec_theory.worlds.gridworld import Gridworld, Trajectory, planner_for, rollout
 from csmisspec_theory.worlds.gridworld.world import check_thetas
 
@@ -151,6 +158,7 @@ def pred_table(world: Gridworld) -> IntArray:
     A DP keeps its values in ``(M, S + 1)`` arrays whose last column is ``−inf``, so
     ``values[:, table]`` gathers every cell's predecessors at once.
     """
+    check_instance(world, Gridworld, "world")
     preds, _, _ = _structure(world)
     width = max(len(p) for p in preds)
     table = np.full((world.n_states, width), world.n_states, dtype=np.intp)
@@ -179,7 +187,7 @@ def _forward(
     w = tube.world
     table = pred_table(w)
     goal, start = w.state_index(w.goal), w.state_index(w.start)
-    reward = beta * linear_rewards(thetas, w.features.reshape(-1, 3))  # (M, S)
+    reward = scaled_values(linear_rewards(thetas, w.features.reshape(-1, 3)), beta)  # (M, S)
     name = default_backend() if backend is None else backend
     if name not in BACKENDS:
         raise InvalidArgumentError(f"backend must be one of {list(BACKENDS)}, got {name!r}")
@@ -304,10 +312,10 @@ class CorrectionEvaluation:
     counts: list[tuple[int, int]]
 
 
-def _radii(pairs: Iterable[tuple[int, int]]) -> list[tuple[int, int]]:
+def _radii(pairs: Sequence[tuple[int, int]]) -> list[tuple[int, int]]:
     out = []
-    for p, pair in enumerate(pairs):
-        if isinstance(pair, str | bytes) or len(pair) != 2:
+    for p, pair in enumerate(as_sequence(pairs, "pairs")):
+        if isinstance(pair, str | bytes) or not hasattr(pair, "__len__") or len(pair) != 2:
             raise InvalidTypeError(f"pairs[{p}] must be a (k_R, k_H) pair, got {pair!r}")
         k_r, k_h = as_int(pair[0], f"pairs[{p}] k_R"), as_int(pair[1], f"pairs[{p}] k_H")
         if min(k_r, k_h) < 0:
@@ -321,7 +329,7 @@ def _radii(pairs: Iterable[tuple[int, int]]) -> list[tuple[int, int]]:
 def classify_corrections(
     world: Gridworld,
     centre: Trajectory,
-    pairs: Iterable[tuple[int, int]],
+    pairs: Sequence[tuple[int, int]],
     theta_star: npt.ArrayLike,
     *,
     tol: float = TIE_TOL,
@@ -342,6 +350,7 @@ def classify_corrections(
             an episode of ``world`` or bad ``theta_star``.
     """
     radii = _radii(pairs)
+    tol = check_tol(tol)
     t_star = check_thetas(theta_star, "theta_star", single=True)
     tubes = {k: Tube(world, centre, k) for k in sorted({k for pair in radii for k in pair})}
     elements: list[Trajectory] = []
@@ -375,7 +384,7 @@ def _tube_beliefs(zs: FloatArray, chosen: FloatArray, prior: Prior, beta: float)
         logw = np.where(
             prior.weights > 0, np.log(np.where(prior.weights > 0, prior.weights, 1)), -np.inf
         )
-    logp = logw[None, :] + beta * chosen - zs
+    logp = logw[None, :] + scaled_values(chosen, beta) - zs
     probs = np.exp(logp - _logsumexp(logp, axis=1)[:, None])
     return BeliefBatch(probs, prior.thetas)
 
@@ -383,7 +392,7 @@ def _tube_beliefs(zs: FloatArray, chosen: FloatArray, prior: Prior, beta: float)
 def evaluate_corrections(
     world: Gridworld,
     centre: Trajectory,
-    pairs: Iterable[tuple[int, int]],
+    pairs: Sequence[tuple[int, int]],
     prior: Prior,
     theta_star: npt.ArrayLike,
     beta: float = 1.0,
