@@ -68,7 +68,8 @@ def compiled_against(world: Gridworld, thetas: npt.NDArray[np.float64], baseline
     planner = GridworldPlanner(world, backend="numba")
     planner.trajectories(thetas[:2])  # first call: compile (or load the on-disk cache)
     seconds = best_of(lambda: planner.trajectories(thetas))
-    dp_only = best_of(lambda: [planner.solve(thetas[i : i + 163]) for i in range(0, 7200, 163)])
+    c = planner.chunk
+    dp_only = best_of(lambda: [planner.solve(thetas[i : i + c]) for i in range(0, len(thetas), c)])
     reference = GridworldPlanner(world, backend="numpy")
     same = planner.trajectories(thetas) == reference.trajectories(thetas)
     print(

@@ -62,8 +62,9 @@ def _check_world(world: object) -> Gridworld:
 
 def _chunk_rows(world: Gridworld, chunk_size: int | None) -> int:
     if chunk_size is None:
-        # Keep one (S, chunk) value table near the size of a core's L2 cache, and all the
-        # horizon's tables within DEFAULT_CHUNK_BYTES.
+        # Keep the four (S, chunk) tables a DP step touches (the previous step's, the next
+        # one's, the maxima and the rewards) within a core's L2 cache, and all the horizon's
+        # tables within DEFAULT_CHUNK_BYTES.
         by_cache = _CACHE_BYTES // (8 * world.n_states)
         by_memory = DEFAULT_CHUNK_BYTES // (8 * world.n_states * (world.horizon + 2))
         return max(1, min(by_cache, by_memory))
@@ -74,7 +75,11 @@ def _chunk_rows(world: Gridworld, chunk_size: int | None) -> int:
     return int(chunk_size)
 
 
-_CACHE_BYTES = 512 * 2**10
+_CACHE_BYTES = 384 * 2**10
+"""Bytes of one ``(S, chunk)`` table: four of them fill three quarters of a 2 MiB L2 cache.
+
+Measured on the development machine (20 × 20 world, 2 MiB L2 a core): 122 parameters a chunk
+against 163 (a 512 KiB table) is about 15 % faster with the numba DP and 25 % with numpy."""
 
 
 @dataclass(frozen=True)
