@@ -90,7 +90,7 @@ def require(module: str, extra: str, feature: str) -> None:
         importlib.import_module(module)
     except ImportError:
         raise MissingExtraError(
-            f"{feature} need {module}, which is not installed: "
+            f"{module} is needed for {feature} and is not installed: "
             f"pip install 'csmisspec-theory[{extra}]'"
         ) from None
 
