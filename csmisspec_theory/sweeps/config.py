@@ -2,10 +2,13 @@
 
 A sweep is read from a TOML file (:func:`load_config`) into a frozen, validated
 :class:`SweepConfig`. Every bad field gives one line naming the field, the bad value and what is
-expected. The factors are a registry (:data:`FACTORS`): a factor that joins the sweep (feedback
-type, human model, robust arm, β_H …) is one entry there and one use in
-:func:`csmisspec_theory.sweeps.run.compute_task`; :data:`PLANNED_FACTORS` names those announced
-but not yet available, so a config naming them gets a clear error instead of a silent ignore.
+expected. The factors are a registry (:data:`FACTORS`), which parses, validates and documents
+them. A factor that joins the sweep (feedback type, human model, robust arm, β_H …) is an entry
+there, a field of :class:`~csmisspec_theory.sweeps.tasks.TaskSpec` with its loop and task key in
+:func:`~csmisspec_theory.sweeps.tasks.plan_tasks`, and its use in
+:func:`~csmisspec_theory.sweeps.tasks.compute_task`. :data:`PLANNED_FACTORS` names those
+announced but not yet available, so a config naming them gets a clear error instead of a silent
+ignore.
 
 An example file (``docs/examples/sweep.toml``)::
 
