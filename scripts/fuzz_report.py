@@ -84,20 +84,14 @@ def _fuzz_target(fuzz: ModuleType, name: str, n: int, counts: Counter[str]) -> N
     @given(data=st.data())
     def one(data: st.DataObject) -> None:
         args, kwargs = build(fuzz.ctx())
-        slots = [("arg", i) for i in range(len(args))] + [("kw", k) for k in kwargs]
-        kind, key = data.draw(st.sampled_from(slots))
-        junk = data.draw(fuzz.JUNK)
-        if kind == "arg":
-            args[int(key)] = junk
-        else:
-            kwargs[str(key)] = junk
+        which, junk = fuzz.replace_one_by_junk(data, args, kwargs)
         counts["calls"] += 1
         signal.alarm(HANG_SECONDS)
         try:
             fuzz.outcome(fn, *args, check=check, **kwargs)
         except _HangError:
             counts["hangs"] += 1
-            print(f"  hang: {name} with {kind} {key} = {junk!r:.80}")
+            print(f"  hang: {name} with {which} = {junk!r:.80}")
         except AssertionError as exc:
             kind_of = "non-finite" if "non-finite" in str(exc) else "raw exceptions"
             if name in getattr(fuzz, "XFAIL", {}):

@@ -330,6 +330,14 @@ def test_one_junk_argument_gives_a_package_error_or_finite_results(
     """Replace one argument of a valid call by junk: a package error, or finite results."""
     fn, build = TARGETS[name]
     args, kwargs = build(ctx())
+    replace_one_by_junk(data, args, kwargs)
+    outcome(fn, *args, check=name not in PASS_THROUGH, **kwargs)
+
+
+def replace_one_by_junk(
+    data: st.DataObject, args: list[Any], kwargs: dict[str, Any]
+) -> tuple[str, Any]:
+    """Replace one drawn argument of a call by drawn junk, in place: ``(which, junk)``."""
     slots = [("arg", i) for i in range(len(args))] + [("kw", k) for k in kwargs]
     kind, key = data.draw(st.sampled_from(slots), label="argument")
     junk = data.draw(JUNK, label="junk")
@@ -337,7 +345,7 @@ def test_one_junk_argument_gives_a_package_error_or_finite_results(
         args[int(key)] = junk
     else:
         kwargs[str(key)] = junk
-    outcome(fn, *args, check=name not in PASS_THROUGH, **kwargs)
+    return f"{kind} {key}", junk
 
 
 # --- the issue's samples: each must be a package error ------------------------------------

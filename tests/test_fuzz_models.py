@@ -54,6 +54,7 @@ core = _load_core()
 
 JUNK = core.JUNK
 outcome = core.outcome
+replace_one_by_junk = core.replace_one_by_junk
 
 
 # --- the valid baselines ------------------------------------------------------------------
@@ -349,13 +350,7 @@ def test_one_junk_argument_gives_a_package_error_or_finite_results(
     """Replace one argument of a valid call by junk: a package error, or finite results."""
     fn, build = TARGETS[name]
     args, kwargs = build(ctx())
-    slots = [("arg", i) for i in range(len(args))] + [("kw", k) for k in kwargs]
-    kind, key = data.draw(st.sampled_from(slots), label="argument")
-    junk = data.draw(JUNK, label="junk")
-    if kind == "arg":
-        args[int(key)] = junk
-    else:
-        kwargs[str(key)] = junk
+    replace_one_by_junk(data, args, kwargs)
     outcome(fn, *args, check=check_of(name), **kwargs)
 
 

@@ -105,7 +105,7 @@ def exact_enumeration(setup: WorldSetup, beta: float, n: int) -> ExactSummary:
     dh, reg, worst = _pair_measures(sub, beta, choice, ok)
     dh_sym, reg_sym = _Swapped(dh, where), _Swapped(reg, where)
     codes = np.arange(1, k + 1)
-    single = np.broadcast_to(_popcount(codes)[None, :] == 1, (k, k))
+    single = np.broadcast_to(((codes & (codes - 1)) == 0)[None, :], (k, k))  # |C_H| = 1
     counts = {c: int(np.count_nonzero(where[c])) for c in names}
     return ExactSummary(
         world=setup.name,
@@ -215,12 +215,6 @@ def _class_means(
             out[c] = measure.mean(c)
         else:
             out[c] = float(np.mean(measure.values[members]))
-    return out
-
-
-def _popcount(codes: npt.NDArray[np.int64]) -> npt.NDArray[np.int64]:
-    bits = (codes[:, None] >> np.arange(SUBSET_PAIRS_MAX_N)) & 1
-    out: npt.NDArray[np.int64] = bits.sum(axis=1)
     return out
 
 

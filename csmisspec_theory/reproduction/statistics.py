@@ -77,15 +77,21 @@ def bootstrap_statistics(
     """
     size = max(int(x.size), 1)
     block = max(1, _BLOCK_ELEMENTS // size)
-    ranked = _Ranked(x) if isinstance(stat, RowQuantile) and 0 < x.size <= 2**16 else None
+    quantile = stat if isinstance(stat, RowQuantile) and 0 < x.size <= 2**16 else None
+    if quantile is not None:
+        order = np.argsort(x, kind="stable")
+        ordered = x[order]
+        rank = np.empty(x.size, dtype=np.uint16)
+        rank[order] = np.arange(x.size)  # x[i] is ordered[rank[i]] (ties in index order)
     parts = []
     for lo in range(0, n, block):
         # int32 draws are the same numbers as int64 ones (numpy draws both from the same 32-bit
         # stream for ranges below 2³²) and leave the generator in the same state, faster.
         idx = rng.integers(0, x.size, size=(min(block, n - lo), x.size), dtype=np.int32)
-        if ranked is not None:
-            assert isinstance(stat, RowQuantile)
-            parts.append(stat.of_sorted_rows(ranked.sorted_rows(idx)))
+        if quantile is not None:
+            ranks = rank[idx]
+            ranks.sort(axis=1)
+            parts.append(quantile.of_sorted(ordered, ranks))
         else:
             parts.append(stat(x[idx]))
     return np.concatenate(parts) if parts else np.zeros(0)
@@ -93,34 +99,6 @@ def bootstrap_statistics(
 
 _BLOCK_ELEMENTS = 2**21
 """Resampled values held at once by a bootstrap (16 MiB of float64)."""
-
-
-class _Ranked:
-    """``x`` sorted, and the rank of each element, for order statistics of resamples."""
-
-    def __init__(self, x: FloatArray) -> None:
-        order = np.argsort(x, kind="stable")
-        self.sorted = x[order]
-        self.rank = np.empty(x.size, dtype=np.uint16)
-        self.rank[order] = np.arange(x.size)
-
-    def sorted_rows(self, idx: npt.NDArray[np.int32]) -> _SortedRows:
-        ranks = self.rank[idx]
-        ranks.sort(axis=1)
-        return _SortedRows(self.sorted, ranks)
-
-
-class _SortedRows:
-    """Resample rows in sorted order, as sorted ranks into sorted values (read by column)."""
-
-    def __init__(self, values: FloatArray, ranks: npt.NDArray[np.uint16]) -> None:
-        self.values = values
-        self.ranks = ranks
-
-    def columns(self, lo: int, hi: int) -> FloatArray:
-        """Columns ``lo … hi − 1`` of the sorted resamples, ``(rows, hi − lo)``."""
-        out: FloatArray = self.values[self.ranks[:, lo:hi]]
-        return out
 
 
 class RowQuantile:
@@ -143,19 +121,22 @@ class RowQuantile:
         )
         return out
 
-    def of_sorted_rows(self, rows: _SortedRows) -> FloatArray:
-        """The statistic of each row, from the rows in sorted order (numpy's arithmetic)."""
-        m = rows.ranks.shape[1]
+    def of_sorted(self, ordered: FloatArray, ranks: npt.NDArray[np.uint16]) -> FloatArray:
+        """The statistic of each resample ``ordered[ranks[r]]`` (each row of ranks sorted).
+
+        Only the columns the statistic needs are read, with numpy's arithmetic.
+        """
+        m = ranks.shape[1]
         if self.q is None:  # numpy.median: the mean of the middle one or two
             half = m // 2
-            middle = rows.columns(half, half + 1) if m % 2 else rows.columns(half - 1, half + 1)
+            middle = ordered[ranks[:, half - 1 + m % 2 : half + 1]]
             med: FloatArray = np.mean(middle, axis=1)
             return med
         virtual = (m - 1) * (self.q / 100)  # numpy.percentile, method "linear"
         below = int(np.floor(virtual))
         gamma = float(virtual - below)
-        a = rows.columns(below, below + 1)[:, 0]
-        b = rows.columns(min(below + 1, m - 1), min(below + 1, m - 1) + 1)[:, 0]
+        a = ordered[ranks[:, below]]
+        b = ordered[ranks[:, min(below + 1, m - 1)]]
         diff = b - a
         out: FloatArray = a + diff * gamma
         if gamma >= 0.5:
