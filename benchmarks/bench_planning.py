@@ -2,9 +2,10 @@
 
 Run: .venv/bin/python benchmarks/bench_planning.py
 Prints time per θ of the batched DP for M = 72, 720 and 7,200, pymdptoolbox (one θ at a time,
-the same world and rewards, checked to give the same optimal values), the numba backend (per θ,
-and its first call with an empty numba cache and with the cache of a previous process), and
-the master-set time.
+the same world and rewards, checked to give the same optimal values), the numba backend (per θ:
+the whole-table DP, the same work as pymdptoolbox, and the planner, whose DP skips the cells the
+start cannot reach before a table is read, then rolls out; and its first call with an empty
+numba cache and with the cache of a previous process), and the master-set time.
 """
 
 from __future__ import annotations
@@ -69,14 +70,15 @@ def compiled_against(world: Gridworld, thetas: npt.NDArray[np.float64], baseline
     planner.trajectories(thetas[:2])  # first call: compile (or load the on-disk cache)
     seconds = best_of(lambda: planner.trajectories(thetas))
     c = planner.chunk
-    dp_only = best_of(lambda: [planner.solve(thetas[i : i + c]) for i in range(0, len(thetas), c)])
+    whole = best_of(lambda: [planner.solve(thetas[i : i + c]) for i in range(0, len(thetas), c)])
     reference = GridworldPlanner(world, backend="numpy")
     same = planner.trajectories(thetas) == reference.trajectories(thetas)
     print(
-        f"numba backend: DP + rollout {seconds / len(thetas) * 1e6:.1f} us per theta, DP alone "
-        f"{dp_only / len(thetas) * 1e6:.1f} us per theta; "
-        f"{baseline / (seconds / len(thetas)):.0f}x pymdptoolbox; "
-        f"same trajectories as numpy: {same}"
+        f"numba backend: whole-table DP (every cell and step, as pymdptoolbox) "
+        f"{whole / len(thetas) * 1e6:.1f} us per theta, {baseline / (whole / len(thetas)):.0f}x "
+        f"pymdptoolbox; planner (the DP over the cells the start reaches in time, then the "
+        f"rollout) {seconds / len(thetas) * 1e6:.1f} us per theta, "
+        f"{baseline / (seconds / len(thetas)):.0f}x; same trajectories as numpy: {same}"
     )
     compile_times(PLANNER_SETUP, "cs.optimal_trajectories(world, thetas)")
 

@@ -65,6 +65,39 @@ def test_numba_backend_gives_the_numpy_tables_and_trajectories(
     assert fast.trajectories(t) == ref.trajectories(t)
 
 
+@needs_numba
+@given(gridworlds(max_rows=5, max_cols=5, max_horizon=8), thetas)
+def test_the_start_reach_dp_gives_the_tables_the_rollout_reads(
+    world: cs.Gridworld, rows: list[tuple[float, float, float]]
+) -> None:
+    """``reach=True`` (the planner's own calls) skips cells the start cannot reach in time; on
+    every cell it keeps (depth ≤ horizon − k in table k, the start in ``value``) it gives the
+    whole DP's numbers, and the trajectories and start values are those of the reference."""
+    t = np.array(rows)
+    ref, fast = GridworldPlanner(world, backend="numpy"), GridworldPlanner(world, backend="numba")
+    entry_ref, value_ref = (a.copy() for a in ref.solve(t))
+    entry_fast, value_fast = fast.solve(t, reach=True)
+    depth = fast._kernel.depth
+    for k in range(world.horizon):
+        kept = depth <= world.horizon - k
+        np.testing.assert_array_equal(entry_fast[k][kept], entry_ref[k][kept])
+    start = world.state_index(world.start)
+    np.testing.assert_array_equal(value_fast[start], value_ref[start])
+    assert fast.trajectories(t) == ref.trajectories(t)
+    np.testing.assert_array_equal(fast.values(t), ref.values(t))
+
+
+@given(gridworlds(max_rows=6, max_cols=6))
+def test_the_depth_from_the_start_is_the_king_move_distance(world: cs.Gridworld) -> None:
+    """On a grid of king moves (off-grid moves stay put) the fewest moves from the start to a
+    cell is the Chebyshev distance, by hand."""
+    depth = GridworldPlanner(world, backend="numpy")._kernel.depth
+    r0, c0 = world.start
+    for s in range(world.n_states):
+        r, c = world.cell(s)
+        assert depth[s] == max(abs(r - r0), abs(c - c0))
+
+
 def _near_tie_world() -> cs.Gridworld:
     """Two first moves whose values differ only by float rounding (2.2e-16).
 

@@ -20,7 +20,9 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.errors import require
+from csmisspec_theory.core.beliefs import linear_rewards
+from csmisspec_theory.errors import InvalidArgumentError, require
+from csmisspec_theory.worlds.gridworld._kernel import Kernel
 
 require("numba", "compiled", "the compiled DP backend")
 
@@ -36,51 +38,116 @@ IntArray = npt.NDArray[np.intp]
 
 
 @numba.njit(cache=True, nogil=True, error_model="numpy")
+def _rewards(features: FloatArray, thetas: FloatArray, out: FloatArray) -> bool:
+    """``out[s, j] = θ_j·φ_s`` summed from ``+0.0`` in feature order, as ``linear_rewards``.
+
+    Returns:
+        Whether every reward is finite (``False``: an overflow, for the caller to report).
+    """
+    ok = True
+    for s in range(out.shape[0]):
+        for j in range(out.shape[1]):
+            v = 0.0
+            for d in range(features.shape[1]):
+                v = v + thetas[j, d] * features[s, d]
+            out[s, j] = v
+            ok = ok and math.isfinite(v)
+    return ok
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
 def _dp(
-    succ: IntArray, reward: FloatArray, goal: int, entry: FloatArray, value: FloatArray
+    succ: IntArray,
+    reward: FloatArray,
+    goal: int,
+    entry: FloatArray,
+    value: FloatArray,
+    depth: IntArray,
 ) -> None:
+    """One pass per step: ``entry[k][s] = reward[s] + max_a entry[k − 1][T(s, a)]``, fused.
+
+    The maximum (of the 8 moves in action order: exact) and the addition go straight into the
+    next table, over the parameters innermost, with a cell's successors read once outside that
+    loop so it vectorises (written out: a helper function here halves the speed). The maxima
+    are kept only for the last step, in ``value``. Only cells with ``depth[s] ≤ horizon − k``
+    are computed at step ``k`` (all of them for a depth of zeros), and ``value`` where the
+    depth is 0.
+
+    Early stop, exact: if ``entry[k]`` equals ``entry[k − 1]`` on the cells computed at step
+    ``k``, every later step's cells (fewer, whose successors are among them) back up the same
+    numbers, so the later tables are copies.
+    """
     horizon, n_states, m = entry.shape
-    n_actions = succ.shape[1]
-    entry[0, :, :] = reward
-    for k in range(1, horizon + 1):
-        prev = entry[k - 1]
+    for k in range(1, horizon):
+        prev, limit = entry[k - 1], horizon - k
         for s in range(n_states):
-            row = value[s]
-            first = prev[succ[s, 0]]
-            for j in range(m):
-                row[j] = first[j]
-            for a in range(1, n_actions):
-                src = prev[succ[s, a]]
+            if depth[s] > limit:
+                continue
+            if s == goal:
                 for j in range(m):
-                    row[j] = max(row[j], src[j])  # a maximum of the same values: exact
-        if k < horizon:
-            nxt = entry[k]
-            same = True
-            for s in range(n_states):
-                out, r, v, before = nxt[s], reward[s], value[s], prev[s]
-                if s == goal:
-                    for j in range(m):
-                        out[j] = r[j]
-                else:
-                    for j in range(m):
-                        out[j] = r[j] + v[j]
-                if same:
-                    for j in range(m):
-                        if out[j] != before[j]:
-                            same = False
-                            break
-            if same:  # stationary (exact, as in the numpy reference): copy the rest
-                for later in range(k + 1, horizon):
-                    entry[later, :, :] = nxt
-                return
+                    entry[k, s, j] = reward[s, j]
+                continue
+            a0, a1, a2, a3 = succ[s, 0], succ[s, 1], succ[s, 2], succ[s, 3]
+            a4, a5, a6, a7 = succ[s, 4], succ[s, 5], succ[s, 6], succ[s, 7]
+            for j in range(m):
+                entry[k, s, j] = reward[s, j] + max(
+                    max(max(max(prev[a0, j], prev[a1, j]), prev[a2, j]), prev[a3, j]),
+                    max(max(max(prev[a4, j], prev[a5, j]), prev[a6, j]), prev[a7, j]),
+                )
+        if _stationary(entry[k], prev, depth, limit):
+            for later in range(k + 1, horizon):
+                entry[later, :, :] = entry[k]
+            break
+    _maxima(succ, entry[horizon - 1], value, depth)
+
+
+@numba.njit(cache=True, nogil=True, error_model="numpy", boundscheck=False)
+def _maxima(succ: IntArray, prev: FloatArray, value: FloatArray, depth: IntArray) -> None:
+    """``value[s] = max_a prev[T(s, a)]`` (V_horizon) where ``depth[s] = 0``."""
+    for s in range(value.shape[0]):
+        if depth[s] > 0:
+            continue
+        a0, a1, a2, a3 = succ[s, 0], succ[s, 1], succ[s, 2], succ[s, 3]
+        a4, a5, a6, a7 = succ[s, 4], succ[s, 5], succ[s, 6], succ[s, 7]
+        for j in range(value.shape[1]):
+            value[s, j] = max(
+                max(max(max(prev[a0, j], prev[a1, j]), prev[a2, j]), prev[a3, j]),
+                max(max(max(prev[a4, j], prev[a5, j]), prev[a6, j]), prev[a7, j]),
+            )
+
+
+@numba.njit(cache=True, nogil=True)
+def _stationary(now: FloatArray, before: FloatArray, depth: IntArray, limit: int) -> bool:
+    """``now`` equals ``before`` on every cell of depth at most ``limit``."""
+    for s in range(now.shape[0]):
+        if depth[s] <= limit:
+            for j in range(now.shape[1]):
+                if now[s, j] != before[s, j]:
+                    return False
+    return True
 
 
 def numba_dp(
-    kernel: object, reward: FloatArray, goal: int, entry: FloatArray, value: FloatArray
+    kernel: Kernel,
+    thetas: FloatArray,
+    goal: int,
+    entry: FloatArray,
+    value: FloatArray,
+    reach: bool = False,
 ) -> None:
-    """The numba backend, with the interface of ``DP_BACKENDS`` (fills the tables in place)."""
-    succ = np.ascontiguousarray(kernel.succ, dtype=np.intp)  # type: ignore[attr-defined]
-    _dp(succ, np.ascontiguousarray(reward), int(goal), entry, value)
+    """The numba backend, with the interface of ``DP_BACKENDS`` (fills the tables in place).
+
+    With ``reach`` it computes only the cells the start reaches in time (``kernel.depth``).
+    """
+    succ = np.ascontiguousarray(kernel.succ, dtype=np.intp)
+    if succ.shape[1] != 8:
+        raise InvalidArgumentError(f"the compiled DP takes 8 moves a cell, got {succ.shape[1]}")
+    depth = kernel.depth if reach else np.zeros(succ.shape[0], dtype=np.intp)
+    features = kernel.features
+    t = np.ascontiguousarray(thetas, dtype=np.float64)
+    if not _rewards(features, t, entry[0]):
+        linear_rewards(t, features)  # raises the reference's error for the overflow
+    _dp(succ, entry[0], int(goal), entry, value, depth)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -117,10 +184,10 @@ def _rollout(
 
 
 def numba_rollout(
-    kernel: object, entry: FloatArray, start: int, goal: int, tol: float
+    kernel: Kernel, entry: FloatArray, start: int, goal: int, tol: float
 ) -> tuple[IntArray, IntArray]:
     """The compiled rollout, with the same tie rule as the numpy one (first action within tol)."""
-    succ = np.ascontiguousarray(kernel.succ, dtype=np.intp)  # type: ignore[attr-defined]
+    succ = np.ascontiguousarray(kernel.succ, dtype=np.intp)
     out: tuple[IntArray, IntArray] = _rollout(succ, entry, int(start), int(goal), float(tol))
     return out
 

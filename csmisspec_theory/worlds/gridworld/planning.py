@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import weakref
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
@@ -25,6 +24,7 @@ from csmisspec_theory.core.beliefs import Prior, linear_rewards
 from csmisspec_theory.core.inference import default_backend
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.validation import TIE_TOL
+from csmisspec_theory.worlds.gridworld._kernel import Kernel, backup, kernel_of
 from csmisspec_theory.worlds.gridworld.trajectories import Trajectory, trajectory_from_states
 from csmisspec_theory.worlds.gridworld.world import (
     Gridworld,
@@ -82,71 +82,24 @@ Measured on the development machine (20 × 20 world, 2 MiB L2 a core): 122 param
 against 163 (a 512 KiB table) is about 15 % faster with the numba DP and 25 % with numpy."""
 
 
-@dataclass(frozen=True)
-class _Kernel:
-    """The successor structure of a world, arranged for a fast exact Bellman backup.
-
-    Everything is derived from the state graph. For each action ``a`` the most common
-    successor offset ``o_a`` (``T(s, a) = s + o_a``) is found; a *regular* cell follows the
-    offset of every action, so its backup is eight in-place maxima over shifted contiguous
-    slices. The remaining *irregular* cells (at the border, where off-grid moves stay put) are
-    backed up by gathering their distinct successors, read from the graph's out-edges.
-    """
-
-    succ: IntArray  # (S, 8) successor table
-    offsets: tuple[tuple[int, int, int], ...]  # (o_a, lo_a, hi_a) for each action
-    irregular: IntArray  # (I,) irregular cells
-    irregular_succ: tuple[IntArray, ...]  # distinct successors of the irregular cells, by column
-
-
-def _kernel(world: Gridworld) -> _Kernel:
-    """The world's successor structure for the backup (the planner computes it once)."""
-    succ = world.successor_table()
-    n_states = succ.shape[0]
-    n_cols = world.shape[1]
-    index = np.arange(n_states)
-    regular = np.ones(n_states, dtype=bool)
-    offsets = []
-    for a in range(succ.shape[1]):
-        delta = succ[:, a] - index
-        values, counts = np.unique(delta, return_counts=True)
-        o = int(values[np.argmax(counts)])
-        regular &= delta == o
-        offsets.append((o, max(0, -o), min(n_states, n_states - o)))
-    irregular = np.flatnonzero(~regular)
-    distinct = [
-        [tr * n_cols + tc for _, (tr, tc) in world.graph.out_edges(divmod(int(s), n_cols))]
-        for s in irregular
-    ]
-    width = max((len(d) for d in distinct), default=0)
-    table = np.array([d + [d[0]] * (width - len(d)) for d in distinct], dtype=np.intp)
-    columns = tuple(np.ascontiguousarray(table[:, j]) for j in range(width))
-    return _Kernel(succ, tuple(offsets), irregular, columns)
-
-
-def _backup(kernel: _Kernel, entry: FloatArray, out: FloatArray) -> None:
-    """``out[s] = max_a entry[T(s, a)]`` for every state (exact: a max of the same values)."""
-    (o0, lo0, hi0), *rest = kernel.offsets
-    out[:lo0] = 0.0  # cells outside the first slice are irregular and overwritten below
-    out[hi0:] = 0.0
-    out[lo0:hi0] = entry[lo0 + o0 : hi0 + o0]
-    for o, lo, hi in rest:
-        view = out[lo:hi]
-        np.maximum(view, entry[lo + o : hi + o], out=view)
-    if kernel.irregular.size:
-        first, *others = kernel.irregular_succ
-        acc = entry[first]
-        for col in others:
-            np.maximum(acc, entry[col], out=acc)
-        out[kernel.irregular] = acc
-
-
 def _numpy_dp(
-    kernel: _Kernel, reward: FloatArray, goal: int, entry: FloatArray, value: FloatArray
+    kernel: Kernel,
+    thetas: FloatArray,
+    goal: int,
+    entry: FloatArray,
+    value: FloatArray,
+    reach: bool = False,
 ) -> None:
     """The reference DP backend: fill ``entry`` and ``value`` in place (numpy, exact).
 
-    ``reward`` is ``(S, m)``: the reward of entering each state. On return, for
+    ``reach=True`` lets a backend compute only what a rollout from the start reads:
+    ``entry[k]`` where ``kernel.depth ≤ horizon − k`` (the cells the start reaches in the
+    ``horizon − k`` moves before that table is read) and ``value`` at the start; the rest of the
+    tables may then hold anything. This reference ignores it and fills everything.
+
+    ``thetas`` is ``(m, 3)``; ``entry[0]`` becomes the ``(S, m)`` rewards of entering each state,
+    :func:`~csmisspec_theory.core.beliefs.linear_rewards` (a backend computes the same
+    operations in the same order). On return, for
     ``k = 0 … horizon − 1``, ``entry[k][s'] = θ·φ(s') + (0 if s' is the goal else V_k(s'))``,
     and ``value`` holds ``V_horizon``. States are on the first axis, so every shifted slice of
     the backup is a contiguous block.
@@ -158,9 +111,11 @@ def _numpy_dp(
     rewards start from ``+0.0``), so the shared rollout and its tie rule see the same values.
     """
     horizon = entry.shape[0]
-    entry[0] = reward
+    with np.errstate(under="ignore"):  # tiny θ·φ products may flush to zero: harmless
+        entry[0] = linear_rewards(thetas, kernel.features).T
+    reward = entry[0]
     for k in range(1, horizon + 1):
-        _backup(kernel, entry[k - 1], value)  # V_k
+        backup(kernel, entry[k - 1], value)  # V_k
         if k < horizon:
             np.add(reward, value, out=entry[k])
             entry[k, goal] = reward[goal]
@@ -169,7 +124,7 @@ def _numpy_dp(
                 return
 
 
-DPBackend = Callable[[_Kernel, FloatArray, int, FloatArray, FloatArray], None]
+DPBackend = Callable[[Kernel, FloatArray, int, FloatArray, FloatArray, bool], None]
 
 DP_BACKENDS: dict[str, DPBackend] = {"numpy": _numpy_dp}
 """The DP backends a :class:`GridworldPlanner` can use, by name.
@@ -183,7 +138,7 @@ kernel: this DP, the correction tube's DP and the posterior kernel).
 """
 
 
-RolloutBackend = Callable[[_Kernel, FloatArray, int, int, float], tuple[IntArray, IntArray]]
+RolloutBackend = Callable[[Kernel, FloatArray, int, int, float], tuple[IntArray, IntArray]]
 
 
 def _backend(name: str) -> tuple[DPBackend, RolloutBackend]:
@@ -201,7 +156,7 @@ def _backend(name: str) -> tuple[DPBackend, RolloutBackend]:
 
 
 def _rollout(
-    kernel: _Kernel, entry: FloatArray, start: int, goal: int, tol: float = TIE_TOL
+    kernel: Kernel, entry: FloatArray, start: int, goal: int, tol: float = TIE_TOL
 ) -> tuple[IntArray, IntArray]:
     """Roll the optimal policy out of the value tables, SPEC §3's tie rule.
 
@@ -268,7 +223,7 @@ class GridworldPlanner:
         self.backend = default_backend() if backend is None else backend
         self._dp, self._rollout = _backend(self.backend)
         self.chunk = _chunk_rows(self.world, chunk_size)
-        self._kernel = _kernel(self.world)
+        self._kernel = kernel_of(self.world)
         self._workspace = np.empty(0, dtype=np.float64)
 
     def _tables(self, m: int) -> tuple[FloatArray, FloatArray]:
@@ -281,18 +236,21 @@ class GridworldPlanner:
         value = self._workspace[horizon * n_states * m : size].reshape(n_states, m)
         return entry, value
 
-    def solve(self, thetas: FloatArray) -> tuple[FloatArray, FloatArray]:
+    def solve(self, thetas: FloatArray, *, reach: bool = False) -> tuple[FloatArray, FloatArray]:
         """Run the DP for a chunk of ``(m, 3)`` parameters; the tables live in the workspace.
+
+        Args:
+            thetas: ``(m, 3)`` parameters.
+            reach: Only what a rollout from the start reads must be right (see ``_numpy_dp``):
+                the backend may skip the cells the start cannot reach in time.
 
         Returns:
             ``(entry, value)``: the tables of the chosen backend (valid until the next call).
         """
         world = self.world
-        n_states, m = world.n_states, thetas.shape[0]
-        with np.errstate(under="ignore"):  # tiny θ·φ products may flush to zero: harmless
-            reward = linear_rewards(thetas, world.features.reshape(n_states, 3)).T.copy()
-        entry, value = self._tables(m)
-        DP_BACKENDS[self.backend](self._kernel, reward, world.state_index(world.goal), entry, value)
+        entry, value = self._tables(thetas.shape[0])
+        goal = world.state_index(world.goal)
+        DP_BACKENDS[self.backend](self._kernel, thetas, goal, entry, value, reach)
         return entry, value
 
     def values(self, thetas: npt.ArrayLike) -> FloatArray:
@@ -300,7 +258,7 @@ class GridworldPlanner:
         t = check_thetas(thetas, "thetas")
         start = self.world.state_index(self.world.start)
         parts = [
-            self.solve(t[lo : lo + self.chunk])[1][start].copy()
+            self.solve(t[lo : lo + self.chunk], reach=True)[1][start].copy()
             for lo in range(0, t.shape[0], self.chunk)
         ]
         self._release()
@@ -314,7 +272,7 @@ class GridworldPlanner:
         cache: dict[bytes, Trajectory] = {}
         out: list[Trajectory] = []
         for lo in range(0, t.shape[0], self.chunk):
-            entry, _ = self.solve(t[lo : lo + self.chunk])
+            entry, _ = self.solve(t[lo : lo + self.chunk], reach=True)
             states, lengths = self._rollout(self._kernel, entry, start, goal, TIE_TOL)
             for row, length in zip(states, lengths, strict=True):
                 path = row[: length + 1]
