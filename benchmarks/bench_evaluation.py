@@ -133,6 +133,7 @@ def random_pairs(
 
 
 def best_of(fn: Callable[[], object], repeat: int = 3) -> float:
+    """The fastest of ``repeat`` runs of ``fn``, in seconds (the other benchmarks reuse it)."""
     times = []
     for _ in range(repeat):
         start = time.perf_counter()

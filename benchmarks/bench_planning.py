@@ -13,13 +13,11 @@ from __future__ import annotations
 import contextlib
 import functools
 import io
-import time
 import warnings
-from collections.abc import Callable
 
 import numpy as np
 import numpy.typing as npt
-from bench_evaluation import compile_times
+from bench_evaluation import best_of, compile_times
 
 from csmisspec_theory.core.beliefs import linear_rewards
 from csmisspec_theory.worlds.gridworld import (
@@ -32,15 +30,6 @@ from csmisspec_theory.worlds.gridworld import (
 )
 
 PLANNER_SETUP = "world, thetas = cs.paper_gridworlds()[0], cs.circle_prior().thetas"
-
-
-def best_of(fn: Callable[[], object], repeat: int = 3) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def mdptoolbox_model(world: Gridworld) -> npt.NDArray[np.float64]:

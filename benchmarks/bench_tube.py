@@ -13,11 +13,9 @@ then a second process that loads it.
 from __future__ import annotations
 
 import functools
-import time
-from collections.abc import Callable
 
 import numpy as np
-from bench_evaluation import compile_times
+from bench_evaluation import best_of, compile_times
 
 from csmisspec_theory.errors import MissingExtraError
 from csmisspec_theory.feedback.correction import Tube, log_partition, tube_max
@@ -35,15 +33,6 @@ tube = Tube(world, cs.optimal_trajectory(world, cs.default_theta_star()), 2)
 thetas = cs.circle_prior().thetas
 """
 TUBE_CALL = "log_partition(tube, thetas, 1.0); tube_max(tube, thetas)"
-
-
-def best_of(fn: Callable[[], object], repeat: int = 3) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main() -> None:
