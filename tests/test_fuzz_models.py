@@ -185,6 +185,10 @@ LOG_SPACE = {
 }  # fmt: skip
 """Targets whose results are log-probabilities (``-inf``: impossible; ``+inf``: a log BF)."""
 
+INFINITE_VALUES = {"SweepConfig", "parse_config", "load_config", "plan_tasks"}
+"""Targets whose results may hold ``+inf`` as a documented value (``β_H = inf``: the optimal
+human, the sweep's default), checked like :data:`LOG_SPACE`: only NaN is refused."""
+
 _FT = {"name": "comparison", "choice_set": "c", "grounding": "g", "misspecification": "m"}
 _GR = world_state.GroundedRobot(np.zeros((8, 4)))
 
@@ -327,8 +331,9 @@ TARGETS: dict[str, Target] = {**MODEL_TARGETS, **FEEDBACK_TARGETS, **SWEEP_TARGE
 
 
 def check_of(name: str) -> bool | str:
-    """The finiteness check of a target: ``"log"`` for log-probabilities, else ``True``."""
-    return "log" if name in LOG_SPACE else True
+    """The finiteness check of a target: ``"log"`` (NaN refused, infinities allowed) for
+    log-probabilities and documented infinite values, else ``True`` (every number finite)."""
+    return "log" if name in LOG_SPACE | INFINITE_VALUES else True
 
 
 @pytest.mark.parametrize("name", sorted(TARGETS))

@@ -128,7 +128,11 @@ FACTORS: dict[str, Factor] = {
                "paper world indices 0–3, or lava files (horizon 35)"),
         Factor("class", "classes", _class, tuple(str(c) for c in PAPER_CLASSES),
                "misspecification classes A1 A2 A3 B2 B3"),
-        Factor("beta", "betas", _beta, (1.0,), "Boltzmann rationality β (robot and human)"),
+        Factor("beta", "betas", _beta, (1.0,),
+               "the rationality β_R the robot's inference assumes (for B_H and B_R)"),
+        Factor("beta_h", "betas_h", _beta, (math.inf,),
+               "the human's own β_H: inf, the paper's optimal human; finite, a Boltzmann human "
+               "(exact expectations over its choice, given c ∈ C_R)"),
         Factor("k", "ks", _k, (72,), "size K of the circle prior"),
         Factor("seed", "seeds", _seed, (0,), "replicate seeds"),
     )
@@ -138,7 +142,6 @@ FACTORS: dict[str, Factor] = {
 PLANNED_FACTORS: dict[str, str] = {
     "feedback": "feedback types (issue: feedback types beyond demonstrations)",
     "human": "human models (issue: human models)",
-    "beta_h": "the human's own β (issue: human models)",
     "arm": "robust-inference arms (issue: robust inference)",
 }
 """Factors announced in SPEC §6.5 that a sweep cannot vary yet, with the issue that adds them."""
@@ -157,7 +160,10 @@ class SweepConfig:
     Attributes:
         worlds: Paper world indices or lava file paths (absolute, or relative to ``base``).
         classes: Class codes, e.g. ``("A1", "B3")``.
-        betas: Rationalities ``β`` (used by the robot's inference and the human model).
+        betas: Rationalities ``β_R`` the robot's inference assumes (for ``B_H`` and ``B_R``).
+        betas_h: The human's rationalities ``β_H``: ``inf`` (the default) is the paper's
+            optimal human; a finite one is a Boltzmann human, whose rows hold exact
+            expectations over its choice given ``c ∈ C_R`` and the chance it is detected.
         ks: Circle-prior sizes ``K``.
         seeds: Replicate seeds.
         tuples: Tuples per cell (at least 1).
@@ -179,6 +185,7 @@ class SweepConfig:
     worlds: tuple[World, ...] = FACTORS["world"].default
     classes: tuple[str, ...] = FACTORS["class"].default
     betas: tuple[float, ...] = FACTORS["beta"].default
+    betas_h: tuple[float, ...] = FACTORS["beta_h"].default
     ks: tuple[int, ...] = FACTORS["k"].default
     seeds: tuple[int, ...] = FACTORS["seed"].default
     tuples: int = 200
@@ -254,7 +261,7 @@ class SweepConfig:
             "tuples": self.tuples,
             "tuples_per_task": self.tuples_per_task,
             "lava_sha256": lava,
-            "format": 1,
+            "format": 2,
         }
 
     @property
@@ -302,7 +309,7 @@ def parse_config(data: Mapping[str, Any], *, base: Path = Path(".")) -> SweepCon
         >>> parse_config({"grid": {"colour": [1]}})
         Traceback (most recent call last):
         ...
-        csmisspec_theory.errors.InvalidArgumentError: grid: unknown factor 'colour'; known factors: world class beta k seed
+        csmisspec_theory.errors.InvalidArgumentError: grid: unknown factor 'colour'; known factors: world class beta beta_h k seed
     """  # noqa: E501
     check_instance(data, Mapping, "data (the parsed TOML)")
     unknown = sorted(set(data) - {"sweep", "grid"})

@@ -30,7 +30,7 @@ __all__ = ["SweepReport", "load_results", "sweep_report"]
 
 CLASS_NAMES = [str(c) for c in PAPER_CLASSES]
 STATS = ["n", "mean", "std", "median", "q1", "q3", "min", "max"]
-MEASURES = ("entropy_change", "regret")
+MEASURES = ("entropy_change", "regret", "detection")
 _MAX_PANELS = 8
 
 

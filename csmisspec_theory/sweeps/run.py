@@ -8,8 +8,8 @@ through :func:`~csmisspec_theory.core.pipeline.evaluate`).
 **Determinism.** A task's generator is ``numpy.random.SeedSequence`` keyed by the factors that
 decide its draw (world, class, K, seed) and its chunk index; nothing else (not the worker, not
 the order, not the rest of the grid) enters, so the rows do not depend on the worker count, the
-order tasks finish or which other cells the grid holds. β does not enter the key: cells that
-differ only in β evaluate the *same* tuples (common random numbers across β). Tuples are
+order tasks finish or which other cells the grid holds. β and β_H do not enter the key: cells
+that differ only in them evaluate the *same* tuples (common random numbers). Tuples are
 distinct within a task; two tasks of a cell are independent draws and may share a tuple.
 
 **Storage.** ``FOLDER/sweep.json`` holds the config's identity and hash; ``FOLDER/data/`` holds

@@ -11,7 +11,9 @@ through :func:`~csmisspec_theory.core.pipeline.evaluate`). A task's generator is
 from __future__ import annotations
 
 import hashlib
+import itertools
 import json
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,6 +31,7 @@ from csmisspec_theory.worlds.gridworld.prior import MAX_PRIOR_POINTS
 __all__ = ["Columns", "TaskSpec", "compute_task", "plan_tasks"]
 
 FloatArray = npt.NDArray[np.float64]
+BoolArray = npt.NDArray[np.bool_]
 Columns = dict[str, npt.NDArray[Any]]
 
 
@@ -42,7 +45,8 @@ class TaskSpec:
         paper_world: The paper world's index, or ``None`` for a lava world.
         lava: A lava world's grid ``(H, W)`` as nested tuples, or ``None``.
         cls: The class code.
-        beta: The rationality ``β``.
+        beta: The rationality ``β_R`` the robot's inference assumes.
+        beta_h: The human's ``β_H`` (``inf``: the optimal human).
         k: The circle prior's size.
         seed: The replicate seed.
         chunk: The chunk's index within its cell.
@@ -56,6 +60,7 @@ class TaskSpec:
     lava: tuple[tuple[float, ...], ...] | None
     cls: str
     beta: float
+    beta_h: float
     k: int
     seed: int
     chunk: int
@@ -75,6 +80,7 @@ class TaskSpec:
         if self.cls not in [str(c) for c in PAPER_CLASSES]:
             raise InvalidArgumentError(f"TaskSpec.cls must be a paper class, got {self.cls!r}")
         check_beta(self.beta, "TaskSpec.beta")
+        check_beta(self.beta_h, "TaskSpec.beta_h")
         check_size(self.k, "TaskSpec.k", low=3, limit=MAX_PRIOR_POINTS)
         for name in ("seed", "chunk", "start"):
             if as_int(getattr(self, name), f"TaskSpec.{name}") < 0:
@@ -118,33 +124,30 @@ def plan_tasks(config: SweepConfig) -> list[TaskSpec]:
                 ) from None
             lava[w] = tuple(tuple(float(x) for x in row) for row in grid)
     tasks = []
-    for w in config.worlds:
-        for cls in config.classes:
-            for beta in config.betas:
-                for k in config.ks:
-                    for seed in config.seeds:
-                        for chunk in range(config.tasks_per_cell):
-                            start = chunk * config.tuples_per_task
-                            count = min(config.tuples_per_task, config.tuples - start)
-                            ident = json.dumps(
-                                [_world_label(w), cls, beta.hex(), k, seed, chunk, count]
-                            )
-                            key = hashlib.sha256(ident.encode()).hexdigest()[:16]
-                            tasks.append(
-                                TaskSpec(
-                                    key=key,
-                                    world=_world_label(w),
-                                    paper_world=w if isinstance(w, int) else None,
-                                    lava=lava.get(w) if isinstance(w, str) else None,
-                                    cls=cls,
-                                    beta=beta,
-                                    k=k,
-                                    seed=seed,
-                                    chunk=chunk,
-                                    start=start,
-                                    count=count,
-                                )
-                            )
+    cells = itertools.product(  # the factors in FACTORS order
+        config.worlds, config.classes, config.betas, config.betas_h, config.ks, config.seeds
+    )
+    for w, cls, beta, beta_h, k, seed in cells:
+        for chunk in range(config.tasks_per_cell):
+            start = chunk * config.tuples_per_task
+            count = min(config.tuples_per_task, config.tuples - start)
+            ident = [_world_label(w), cls, beta.hex(), beta_h.hex(), k, seed, chunk, count]
+            tasks.append(
+                TaskSpec(
+                    key=hashlib.sha256(json.dumps(ident).encode()).hexdigest()[:16],
+                    world=_world_label(w),
+                    paper_world=w if isinstance(w, int) else None,
+                    lava=lava.get(w) if isinstance(w, str) else None,
+                    cls=cls,
+                    beta=beta,
+                    beta_h=beta_h,
+                    k=k,
+                    seed=seed,
+                    chunk=chunk,
+                    start=start,
+                    count=count,
+                )
+            )
     return tasks
 
 
@@ -176,29 +179,31 @@ def compute_task(spec: TaskSpec) -> Columns:
     """Draw and evaluate one task's tuples: the task's rows as named columns.
 
     One batched call of each kernel: the sampler draws ``spec.count`` distinct tuples of class
-    ``spec.cls`` from the task's own generator, and the pipeline
-    (:func:`~csmisspec_theory.reproduction.setup.evaluate_setup`: optimal human, Boltzmann robot
-    with ``β``) evaluates them all at once.
+    ``spec.cls`` from the task's own generator (the same tuples for every ``β_R`` and ``β_H``),
+    and the pipeline evaluates them all at once with a Boltzmann robot of ``β_R``: for the
+    optimal human (``β_H = inf``) :func:`~csmisspec_theory.reproduction.setup.evaluate_setup`,
+    the paper's setting; for a Boltzmann human
+    :func:`~csmisspec_theory.models.expectation.expected_evaluation`, whose measures are exact
+    expectations over the human's choice given ``c ∈ C_R``.
 
     Returns:
         Columns of equal length ``spec.count``: the factors, ``tuple_id`` (cell-wide), the sizes,
-        the human's choice, ``robot``/``human`` (master indices, space-separated), the
-        entropies, ``entropy_change``, the returns, ``regret`` and the mean parameters.
+        the human's choice (``-1`` for a Boltzmann human, who has none), ``robot``/``human``
+        (master indices, space-separated), the entropies, ``entropy_change``, the returns,
+        ``regret``, the mean parameters, and ``detection``, ``P(c ∉ C_R)`` (0 for the optimal
+        human of these classes).
 
     Raises:
         ImpossibleRequestError: When the world's master set cannot supply the tuples.
     """
-    from csmisspec_theory.reproduction.setup import evaluate_setup, pair_masks
+    from csmisspec_theory.reproduction.setup import pair_masks
 
     check_instance(spec, TaskSpec, "spec")
     setup = _setup(spec)
     rng = np.random.default_rng(np.random.SeedSequence(spec.entropy()))
     pairs = sample_tuples(setup.values, spec.cls, spec.count, rng, tol=TIE_TOL)
     robot, human = pair_masks(pairs, len(setup.master))
-    res = evaluate_setup(setup, robot, human, spec.beta, keep_probs=False)
-    got = [str(c) for c in res.classification.classes()]
-    if got != [spec.cls] * spec.count:
-        raise AssertionError("a sampled tuple does not have its class")  # internal invariant
+    measures = _measures(setup, robot, human, spec)
     n = spec.count
 
     def members(masks: npt.NDArray[np.bool_]) -> npt.NDArray[np.object_]:
@@ -209,22 +214,53 @@ def compute_task(spec: TaskSpec) -> Columns:
         "world": np.full(n, spec.world, dtype=object),
         "class": np.full(n, spec.cls, dtype=object),
         "beta": np.full(n, spec.beta, dtype=np.float64),
+        "beta_h": np.full(n, spec.beta_h, dtype=np.float64),
         "k": np.full(n, spec.k, dtype=np.int64),
         "seed": np.full(n, spec.seed, dtype=np.int64),
         "tuple_id": np.arange(spec.start, spec.start + n, dtype=np.int64),
         "size_r": robot.sum(axis=1).astype(np.int64),
         "size_h": human.sum(axis=1).astype(np.int64),
-        "human_choice": np.asarray(res.human_choice, dtype=np.int64),
+        "human_choice": measures.pop("human_choice"),
         "robot": members(robot),
         "human": members(human),
-        "entropy_h": np.asarray(res.entropy_h, dtype=np.float64),
-        "entropy_r": np.asarray(res.entropy_r, dtype=np.float64),
-        "entropy_change": np.asarray(res.entropy_change, dtype=np.float64),
-        "return_h": np.asarray(res.return_h, dtype=np.float64),
-        "return_r": np.asarray(res.return_r, dtype=np.float64),
-        "regret": np.asarray(res.regret, dtype=np.float64),
     }
-    for side, mean in (("h", res.mean_h), ("r", res.mean_r)):
+    cols.update(measures)
+    return cols
+
+
+_MEASURES = ("entropy_h", "entropy_r", "entropy_change", "return_h", "return_r", "regret")
+
+
+def _measures(setup: Any, robot: BoolArray, human: BoolArray, spec: TaskSpec) -> Columns:
+    """The rows' measures: the optimal human's evaluation, or a Boltzmann human's expectation."""
+    from csmisspec_theory.models import BoltzmannHuman, BoltzmannRobot
+    from csmisspec_theory.models.expectation import expected_evaluation
+    from csmisspec_theory.reproduction.setup import evaluate_setup
+
+    res = evaluate_setup(setup, robot, human, spec.beta, keep_probs=False)
+    got = [str(c) for c in res.classification.classes()]
+    if got != [spec.cls] * spec.count:
+        raise AssertionError("a sampled tuple does not have its class")  # internal invariant
+    cols: Columns = {"human_choice": np.asarray(res.human_choice, dtype=np.int64)}
+    if math.isinf(spec.beta_h):
+        source: Any = res
+        cols["detection"] = np.zeros(spec.count, dtype=np.float64)
+        means = {"h": res.mean_h, "r": res.mean_r}
+    else:
+        source = expected_evaluation(
+            setup.problem,
+            robot,
+            human,
+            human_model=BoltzmannHuman(spec.beta_h),
+            robot_model=BoltzmannRobot(spec.beta),
+        )
+        cols["human_choice"] = np.full(spec.count, -1, dtype=np.int64)
+        cols["detection"] = np.asarray(source.detection, dtype=np.float64)
+        means = {side: np.stack([source.expect(m[:, j]) for j in range(3)], axis=1)
+                 for side, m in (("h", source.rows.mean_h), ("r", source.rows.mean_r))}  # fmt: skip
+    for name in _MEASURES:
+        cols[name] = np.asarray(getattr(source, name), dtype=np.float64)
+    for side, mean in means.items():
         for j, feat in enumerate(("lava", "goal", "alive")):
             cols[f"mean_{side}_{feat}"] = np.asarray(mean[:, j], dtype=np.float64)
     return cols
