@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import itertools
 import re
-from collections.abc import Callable, Hashable, Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Hashable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, replace
 from functools import cache
+from typing import Any, Protocol, TypeVar
 
 import sympy as sp
 
@@ -134,7 +135,8 @@ def labelled(evidence: str, check: Callable[[], Check]) -> Check:
     """
     if evidence_kind(evidence) is None:
         raise ValueError(f"evidence={evidence!r} is not a valid evidence label")
-    name = (check.__doc__ or getattr(check, "__name__", "check")).strip().splitlines()[0]
+    fallback: str = getattr(check, "__name__", "check")
+    name = (check.__doc__ or fallback).strip().splitlines()[0]
     try:
         result = check()
     except Exception as exc:
@@ -302,24 +304,40 @@ def weak_orderings(n: int) -> tuple[tuple[int, ...], ...]:
 # Naive transcription of SPEC §2.2 (tol = 0, exact rewards)
 # --------------------------------------------------------------------------------------------
 
-Reward = Mapping[Hashable, object] | Sequence[object]
+_C = TypeVar("_C", bound=Hashable)
+_C_contra = TypeVar("_C_contra", contravariant=True)
 
 
-def _value(v: Reward, c: Hashable) -> object:
-    return v[c]  # type: ignore[index]
+class RewardValue(Protocol):
+    """A reward value (an int, a Fraction, a sympy number): ordered by ``<`` and ``>=``."""
+
+    def __lt__(self, other: Any, /) -> bool: ...
+
+    def __ge__(self, other: Any, /) -> bool: ...
 
 
-def optimal_human_choice(
-    robot: Iterable[Hashable], human: Sequence[Hashable], v: Reward
-) -> Hashable:
+class Reward(Protocol[_C_contra]):
+    """A reward ``v``: ``v[c]`` is the value of choice ``c``.
+
+    A mapping from the choices, or a sequence indexed by the universe ``0..n-1``.
+    """
+
+    def __getitem__(self, choice: _C_contra, /) -> RewardValue: ...
+
+
+def _value(v: Reward[_C], c: _C) -> RewardValue:
+    return v[c]
+
+
+def optimal_human_choice(robot: Iterable[_C], human: Sequence[_C], v: Reward[_C]) -> _C:
     """The optimal human's choice of SPEC §2.2.
 
     A maximiser of ``v`` over ``human``, preferring, among tied maximisers, one also in
     ``robot``, then the first in the order of ``human``.
     """
     robot_set = set(robot)
-    best = max(_value(v, c) for c in human)  # type: ignore[type-var]
-    maximisers = [c for c in human if _value(v, c) >= best]  # type: ignore[operator]
+    best = max(_value(v, c) for c in human)
+    maximisers = [c for c in human if _value(v, c) >= best]
     in_robot = [c for c in maximisers if c in robot_set]
     return (in_robot or maximisers)[0]
 
@@ -338,11 +356,11 @@ def relation(robot: Iterable[Hashable], human: Iterable[Hashable]) -> str:
     return "DISJOINT"
 
 
-def location(robot: Iterable[Hashable], human: Iterable[Hashable], v: Reward) -> str:
+def location(robot: Iterable[_C], human: Iterable[_C], v: Reward[_C]) -> str:
     """SPEC §2.2 location of the optimum ``v*`` of ``C_R ∪ C_H``: BOTH, ROBOT_ONLY, HUMAN_ONLY."""
     r, h = set(robot), set(human)
-    v_star = max(_value(v, c) for c in r | h)  # type: ignore[type-var]
-    attaining = {c for c in r | h if _value(v, c) >= v_star}  # type: ignore[operator]
+    v_star = max(_value(v, c) for c in r | h)
+    attaining = {c for c in r | h if _value(v, c) >= v_star}
     if attaining & r & h:
         return "BOTH"
     if attaining & (r - h):
@@ -354,10 +372,10 @@ _DIGIT = {"SUBSET": "1", "SUPERSET": "2", "INTERSECTING": "3"}
 
 
 def classify(
-    robot: Sequence[Hashable],
-    human: Sequence[Hashable],
-    v: Reward,
-    human_choice: Hashable | None = None,
+    robot: Sequence[_C],
+    human: Sequence[_C],
+    v: Reward[_C],
+    human_choice: _C | None = None,
 ) -> str:
     """SPEC §2.2 code of ``⟨C_R, C_H⟩``, as a string.
 

@@ -25,7 +25,8 @@ from sympy.core.function import AppliedUndef
 try:
     from ._common import Check, check_equal, check_true, labelled, report
 except ImportError:  # run as a script: python proofs/proof_antisymmetry.py
-    from _common import Check, check_equal, check_true, labelled, report  # type: ignore[no-redef]
+    # _common is top-level only then; mypy checks the package import above
+    from _common import Check, check_equal, check_true, labelled, report  # type: ignore[no-redef, import-not-found]
 
 RESULT = "Regret, entropy change and every f(C_x,c) − f(C_y,c) are anti-symmetric under a swap"
 METHOD = (

@@ -16,7 +16,8 @@ import sympy as sp
 try:
     from ._common import Check, all_tuples, check_true, classify, labelled, report
 except ImportError:  # run as a script: python proofs/proof_b1_empty.py
-    from _common import Check, all_tuples, check_true, classify, labelled, report  # type: ignore[no-redef]
+    # _common is top-level only then; mypy checks the package import above
+    from _common import Check, all_tuples, check_true, classify, labelled, report  # type: ignore[no-redef, import-not-found]
 
 RESULT = "B1 is empty: no tuple with C_R ⊊ C_H has its optimum only in C_R \\ C_H"
 METHOD = "sympy SAT (propositional), Venn-region enumeration (all universes), finite models n ≤ 4"

@@ -14,7 +14,8 @@ import sympy as sp
 try:
     from ._common import Check, check_equal, check_nonnegative, check_true, labelled, report
 except ImportError:  # run as a script: python proofs/proof_boltzmann.py
-    from _common import (  # type: ignore[no-redef]
+    # _common is top-level only then; mypy checks the package import above
+    from _common import (  # type: ignore[no-redef, import-not-found]
         Check,
         check_equal,
         check_nonnegative,
@@ -34,7 +35,8 @@ SIZES = range(2, 6)
 
 def rewards(m: int) -> tuple[sp.Symbol, ...]:
     """Real reward symbols ``r_1..r_m``."""
-    return sp.symbols(f"r1:{m + 1}", real=True)
+    symbols: tuple[sp.Symbol, ...] = sp.symbols(f"r1:{m + 1}", real=True)
+    return symbols
 
 
 def boltzmann(values: Sequence[sp.Expr], i: int, beta: sp.Expr = BETA) -> sp.Expr:
@@ -132,7 +134,7 @@ ARGMAX_CASES: tuple[tuple[int, ...], ...] = ((1, 0), (2, 2, 1, 0), (3, -1, 3, 3)
 
 def check_beta_infinity_limit() -> Check:
     """β → ∞: P(c_i | C) → 1/m on the m maximisers and 0 elsewhere."""
-    bad = []
+    bad: list[tuple[object, ...]] = []
     for case in ARGMAX_CASES:
         values = [sp.Integer(v) for v in case]
         top = max(case)

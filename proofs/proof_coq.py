@@ -27,7 +27,8 @@ from pathlib import Path
 try:
     from ._common import Check, report, skipped
 except ImportError:  # run as a script: python proofs/proof_coq.py
-    from _common import Check, report, skipped  # type: ignore[no-redef]
+    # _common is top-level only then; mypy checks the package import above
+    from _common import Check, report, skipped  # type: ignore[no-redef, import-not-found]
 
 RESULT = "Theorem 1, anti-symmetry, B1 empty, totality, C9, C7 and P(c_H) ≤ 1/|C_R|, all sizes"
 METHOD = "Coq (coqc) proofs over lists of any length; no Admitted/Axiom, stdlib axioms only"

@@ -44,7 +44,8 @@ try:
         report,
     )
 except ImportError:  # run as a script: python proofs/proof_small_worlds.py
-    from _common import (  # type: ignore[no-redef]
+    # _common is top-level only then; mypy checks the package import above
+    from _common import (  # type: ignore[no-redef, import-not-found]
         Check,
         all_tuples,
         check_true,
@@ -164,7 +165,9 @@ def _enumerate_episodes(lava: Sequence[Sequence[sp.Rational]], horizon: int) -> 
     return list(seen.values())
 
 
-def _exact_features(lava: Sequence[Sequence[sp.Rational]], cells: Sequence[Cell]) -> tuple:
+def _exact_features(
+    lava: Sequence[Sequence[sp.Rational]], cells: Sequence[Cell]
+) -> tuple[sp.Rational, sp.Rational, sp.Rational]:
     goal = (len(lava) - 1, len(lava[0]) - 1)
     body = cells[1:]
     return (
@@ -341,7 +344,7 @@ def exact_belief(w: int, choice_set: IndexSet, choice: int) -> ExactBelief:
         )
         for i in range(3)
     )
-    return ExactBelief(nums, den, mean_num)  # type: ignore[arg-type]
+    return ExactBelief(nums, den, mean_num)
 
 
 def exp_form(w: int, choice_set: IndexSet, choice: int) -> list[sp.Expr]:
@@ -810,7 +813,9 @@ def check_sampled_support() -> Check:
     )
 
 
-def _belief_values(w: int, choice_set: IndexSet, choice: int) -> tuple[list, list]:
+def _belief_values(
+    w: int, choice_set: IndexSet, choice: int
+) -> tuple[list[mpmath.mpf], list[mpmath.mpf]]:
     """Posterior and mean as mpmath numbers from certified rational enclosures (2^-128)."""
     tw = tiny_worlds()[w]
     belief = exact_belief(w, choice_set, choice)

@@ -29,7 +29,8 @@ try:
         weak_orderings,
     )
 except ImportError:  # run as a script: python proofs/proof_worst_case.py
-    from _common import (  # type: ignore[no-redef]
+    # _common is top-level only then; mypy checks the package import above
+    from _common import (  # type: ignore[no-redef, import-not-found]
         Check,
         all_tuples,
         check_equal,
@@ -274,7 +275,7 @@ def check_infinite_beta_enumeration() -> Check:
     """β = ∞, K = 2 (θ*, θ'): c_H not a maximiser of θ* in C_R ⇒ B_R(θ*) = 0 (or impossible)."""
     prior = (sp.Rational(1, 2), sp.Rational(1, 2))
     stats: Counter[str] = Counter()
-    bad = []
+    bad: list[tuple[object, ...]] = []
     for n in range(1, LIMIT_UNIVERSE + 1):
         orders = weak_orderings(n)
         subsets = nonempty_subsets(n)
@@ -306,7 +307,7 @@ def check_infinite_beta_enumeration() -> Check:
     return check_true(
         "β = ∞: in every B tuple (in particular c_H strictly worst) B_R(θ*) = 0, B_H(θ*) > 0",
         f"exact enumeration, argmax likelihood, K = 2, weak-ordering pairs, n ≤ {LIMIT_UNIVERSE}",
-        not bad and stats,
+        not bad and bool(stats),
         f"{dict(sorted(stats.items()))}; violations: {bad[:3]}",
     )
 

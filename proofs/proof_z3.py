@@ -16,7 +16,8 @@ from typing import Any
 try:
     from ._common import Check, check_true, labelled, report, skipped
 except ImportError:  # run as a script: python proofs/proof_z3.py
-    from _common import Check, check_true, labelled, report, skipped  # type: ignore[no-redef]
+    # _common is top-level only then; mypy checks the package import above
+    from _common import Check, check_true, labelled, report, skipped  # type: ignore[no-redef, import-not-found]
 
 try:
     import z3

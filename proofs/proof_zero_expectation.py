@@ -11,6 +11,7 @@ import sys
 from collections import Counter
 from collections.abc import Callable, Sequence
 from functools import cache
+from typing import TypedDict
 
 import sympy as sp
 from sympy.logic.boolalg import Boolean
@@ -28,7 +29,8 @@ try:
         weak_orderings,
     )
 except ImportError:  # run as a script: python proofs/proof_zero_expectation.py
-    from _common import (  # type: ignore[no-redef]
+    # _common is top-level only then; mypy checks the package import above
+    from _common import (  # type: ignore[no-redef, import-not-found]
         Check,
         check_equal,
         check_true,
@@ -74,7 +76,11 @@ def check_theorem_symbolic() -> Check:
     residuals = []
     for n in N_SETS:
         ret = sp.symbols(f"R_0:{n}", real=True)  # R_i = R(C_i, c): any real numbers
-        e = expected_measure(n, lambda i, j, ret=ret: ret[i] - ret[j])  # Regret(C_i, C_j)
+
+        def regret(i: int, j: int, ret: Sequence[sp.Symbol] = ret) -> sp.Expr:
+            return ret[i] - ret[j]  # Regret(C_i, C_j)
+
+        e = expected_measure(n, regret)
         residuals.append(sp.expand(sp.numer(sp.together(e))))
     passed = all(r == 0 for r in residuals)
     return check_true(
@@ -90,8 +96,12 @@ def check_theorem_needs_condition() -> Check:
     nonzero = []
     for n in N_SETS:
         ret = {(i, j): sp.Symbol(f"R_{i}_{j}", real=True) for i in range(n) for j in range(n)}
-        # Regret(C_i, C_j) = R(C_i, c_i) − R(C_j, c_i); R(C_j, c_i) = ret[j, i].
-        e = expected_measure(n, lambda i, j, ret=ret: ret[i, i] - ret[j, i])
+
+        def regret(i: int, j: int, ret: dict[tuple[int, int], sp.Symbol] = ret) -> sp.Expr:
+            # Regret(C_i, C_j) = R(C_i, c_i) − R(C_j, c_i); R(C_j, c_i) = ret[j, i].
+            return ret[i, i] - ret[j, i]
+
+        e = expected_measure(n, regret)
         nonzero.append(sp.expand(sp.numer(sp.together(e))) != 0)
     return check_true(
         "without the condition the expectation is not identically 0 (n = 2..6)",
@@ -156,7 +166,9 @@ def _c9_formula(n: int, *, human_order_y: Sequence[int] | None = None) -> tuple[
             for k in range(n):
                 enc.clauses.append(sp.Or(sp.Not(ge[i, j]), sp.Not(ge[j, k]), ge[i, k]))
 
-    def picks(human: Sequence[sp.Symbol], robot: Sequence[sp.Symbol], order: Sequence[int]):
+    def picks(
+        human: Sequence[sp.Symbol], robot: Sequence[sp.Symbol], order: Sequence[int]
+    ) -> dict[int, sp.Symbol]:
         maxi = {
             i: enc.and_(human[i], *[enc.or_(sp.Not(human[j]), ge[i, j]) for j in range(n)])
             for i in range(n)
@@ -222,8 +234,17 @@ def check_c9_sat_order_needed() -> Check:
 # --------------------------------------------------------------------------------------------
 
 
+class _Enumeration(TypedDict):
+    """What `_enumeration` counts and collects."""
+
+    pairs: int
+    violations: list[tuple[object, ...]]
+    codes: Counter[str]
+    swap_map: Counter[tuple[str, str]]
+
+
 @cache
-def _enumeration(n_max: int) -> dict[str, object]:
+def _enumeration(n_max: int) -> _Enumeration:
     """Enumerate all weak orderings and ordered pairs of subsets of universes 1..n_max."""
     violations: list[tuple[object, ...]] = []
     swap_closed_codes: Counter[str] = Counter()
@@ -424,7 +445,10 @@ def _entropy_change(human: Sequence[str], robot: Sequence[str]) -> sp.Expr:
     return entropy(posterior(c, human)) - entropy(posterior(c, robot))
 
 
-def _expectation_over(pairs, measure) -> tuple[sp.Expr, int]:
+def _expectation_over(
+    pairs: Sequence[tuple[tuple[str, ...], tuple[str, ...], str]],
+    measure: Callable[[tuple[str, ...], tuple[str, ...]], sp.Expr],
+) -> tuple[sp.Expr, int]:
     """``Σ D(C_x, C_y) m(C_x, C_y)`` with one symbol per unordered pair (so D is symmetric)."""
     terms, nonzero = [], 0
     for cx, cy, _code in pairs:
