@@ -63,7 +63,7 @@ def same_rows(a: Any, b: Any) -> None:
     """Equal as sorted tables, every float bit for bit."""
     assert list(a.columns) == list(b.columns)
     assert len(a) == len(b)
-    keys = ["world", "class", "beta", "beta_h", "k", "seed", "tuple_id"]
+    keys = ["world", "class", "beta", "beta_h", "arm", "k", "seed", "tuple_id"]
     a = a.sort_values(keys).reset_index(drop=True)
     b = b.sort_values(keys).reset_index(drop=True)
     for col in a.columns:
@@ -153,13 +153,15 @@ def test_good_config_loads_with_paths_relative_to_the_file(tmp_path: Path) -> No
     assert (cfg.cells, cfg.tasks_per_cell, len(plan_tasks(cfg))) == (1, 2, 2)
 
 
-@pytest.mark.parametrize("name", ["sweep.toml", "sweep_noisy_human.toml"])
+@pytest.mark.parametrize("name", ["sweep.toml", "sweep_noisy_human.toml", "sweep_robust.toml"])
 def test_example_config_in_the_docs_is_valid(name: str) -> None:
     path = Path(__file__).resolve().parent.parent / "docs" / "examples" / name
     cfg = load_config(path)
     assert cfg.cells >= 1
     if name == "sweep_noisy_human.toml":
         assert cfg.betas_h == (math.inf, 4.0, 1.0)
+    if name == "sweep_robust.toml":
+        assert cfg.arms == ("paper", "availability", "marginal", "marginal+cvar")
 
 
 def test_folder_of_a_different_sweep_is_refused_untouched(tmp_path: Path) -> None:
@@ -256,8 +258,9 @@ FULL: dict[str, Any] = {
     "classes": ("A1", "A3", "B3"),
     "betas": (0.5, 1.0, 2.0),
     "betas_h": (math.inf, 1.0),
+    "arms": ("paper", "marginal+cvar"),
     "ks": (12, 24),
-    "seeds": (0, 1, 2),
+    "seeds": (0, 1),
 }
 
 
@@ -275,7 +278,7 @@ def test_a_sub_grid_plans_the_same_tasks_for_its_cells(sub: dict[str, Any], othe
     order of its factor values) are tasks of the full grid, identical; keys are unique; the
     config hash ignores the output folder and changes with the grid."""
     full = {t.key: t for t in plan_tasks(SweepConfig(**FULL, tuples=7, tuples_per_task=3))}
-    assert len(full) == 3 * 3 * 3 * 2 * 2 * 3 * 3
+    assert len(full) == 3 * 3 * 3 * 2 * 2 * 2 * 2 * 3
     part = SweepConfig(**sub, tuples=7, tuples_per_task=3, output=other)
     for t in plan_tasks(part):
         assert full[t.key] == t

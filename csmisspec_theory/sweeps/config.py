@@ -43,6 +43,7 @@ from csmisspec_theory.worlds.gridworld import PAPER_SEEDS
 from csmisspec_theory.worlds.gridworld.prior import MAX_PRIOR_POINTS
 
 __all__ = [
+    "ARMS",
     "FACTORS",
     "MAX_TASKS",
     "PLANNED_FACTORS",
@@ -93,6 +94,19 @@ def _beta(value: Any, where: str) -> float:
     return check_beta(value, where)
 
 
+ARMS = ("paper", "availability", "marginal", "paper+cvar", "availability+cvar", "marginal+cvar")
+"""The robot arms a sweep can compare (SPEC §6.4), with the robust-inference experiment's
+parameters: ``paper``, the Boltzmann robot on ``C_R``; ``availability``, independent
+availability with ``p = 0.9``; ``marginal``, ``p`` marginalised over ``0.5 0.7 0.9 1``;
+``+cvar``, planning with CVaR over the master set (``α = 0.25``, ``λ = 0.5``)."""
+
+
+def _arm(value: Any, where: str) -> str:
+    if value not in ARMS:
+        raise InvalidArgumentError(f"{where} must be one of {' '.join(ARMS)}, got {value!r}")
+    return str(value)
+
+
 def _k(value: Any, where: str) -> int:
     _int(value, where, minimum=3)
     return check_size(value, where, low=3, limit=MAX_PRIOR_POINTS)
@@ -133,6 +147,8 @@ FACTORS: dict[str, Factor] = {
         Factor("beta_h", "betas_h", _beta, (math.inf,),
                "the human's own β_H: inf, the paper's optimal human; finite, a Boltzmann human "
                "(exact expectations over its choice, given c ∈ C_R)"),
+        Factor("arm", "arms", _arm, ("paper",),
+               "the robot's inference and planner: " + " ".join(ARMS) + " (see ARMS)"),
         Factor("k", "ks", _k, (72,), "size K of the circle prior"),
         Factor("seed", "seeds", _seed, (0,), "replicate seeds"),
     )
@@ -140,11 +156,12 @@ FACTORS: dict[str, Factor] = {
 """The factors a sweep's grid can vary, by their ``[grid]`` key, in column order."""
 
 PLANNED_FACTORS: dict[str, str] = {
-    "feedback": "feedback types (issue: feedback types beyond demonstrations)",
-    "human": "human models (issue: human models)",
-    "arm": "robust-inference arms (issue: robust inference)",
+    "feedback": "sweeps evaluate demonstrations only; experiments/feedback_types.py compares "
+    "the feedback types",
+    "human": "sweeps vary the human through beta_h only; experiments/biases.py runs the bias "
+    "models",
 }
-"""Factors announced in SPEC §6.5 that a sweep cannot vary yet, with the issue that adds them."""
+"""Factors named in SPEC §6.5 that a sweep cannot vary yet, with where to go instead."""
 
 _SWEEP_KEYS = ("tuples", "tuples_per_task", "output")
 
@@ -164,6 +181,7 @@ class SweepConfig:
         betas_h: The human's rationalities ``β_H``: ``inf`` (the default) is the paper's
             optimal human; a finite one is a Boltzmann human, whose rows hold exact
             expectations over its choice given ``c ∈ C_R`` and the chance it is detected.
+        arms: The robot arms (:data:`ARMS`); ``paper`` is the paper's robot and planner.
         ks: Circle-prior sizes ``K``.
         seeds: Replicate seeds.
         tuples: Tuples per cell (at least 1).
@@ -186,6 +204,7 @@ class SweepConfig:
     classes: tuple[str, ...] = FACTORS["class"].default
     betas: tuple[float, ...] = FACTORS["beta"].default
     betas_h: tuple[float, ...] = FACTORS["beta_h"].default
+    arms: tuple[str, ...] = FACTORS["arm"].default
     ks: tuple[int, ...] = FACTORS["k"].default
     seeds: tuple[int, ...] = FACTORS["seed"].default
     tuples: int = 200
@@ -198,6 +217,13 @@ class SweepConfig:
             raw = getattr(self, factor.attribute)
             values = _factor_values(factor, raw)
             object.__setattr__(self, factor.attribute, values)
+        if any(a != "paper" and not a.startswith("paper+") for a in self.arms) and any(
+            math.isinf(b) for b in self.betas
+        ):
+            raise InvalidArgumentError(
+                "grid.arm: the robust arms (availability, marginal) need a finite grid.beta; "
+                "drop inf from grid.beta or keep those arms out"
+            )
         _int(self.tuples, "sweep.tuples", minimum=1)
         _int(self.tuples_per_task, "sweep.tuples_per_task", minimum=1)
         if self.tuples_per_task > _MAX_TUPLES_PER_TASK:
@@ -309,7 +335,7 @@ def parse_config(data: Mapping[str, Any], *, base: Path = Path(".")) -> SweepCon
         >>> parse_config({"grid": {"colour": [1]}})
         Traceback (most recent call last):
         ...
-        csmisspec_theory.errors.InvalidArgumentError: grid: unknown factor 'colour'; known factors: world class beta beta_h k seed
+        csmisspec_theory.errors.InvalidArgumentError: grid: unknown factor 'colour'; known factors: world class beta beta_h arm k seed
     """  # noqa: E501
     check_instance(data, Mapping, "data (the parsed TOML)")
     unknown = sorted(set(data) - {"sweep", "grid"})

@@ -23,7 +23,7 @@ import numpy.typing as npt
 from csmisspec_theory.core.choices import PAPER_CLASSES
 from csmisspec_theory.core.sampling import sample_tuples
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.sweeps.config import SweepConfig, World
+from csmisspec_theory.sweeps.config import ARMS, SweepConfig, World
 from csmisspec_theory.validation import TIE_TOL, as_int, check_beta, check_instance, check_size
 from csmisspec_theory.worlds.gridworld import PAPER_SEEDS
 from csmisspec_theory.worlds.gridworld.prior import MAX_PRIOR_POINTS
@@ -47,6 +47,7 @@ class TaskSpec:
         cls: The class code.
         beta: The rationality ``β_R`` the robot's inference assumes.
         beta_h: The human's ``β_H`` (``inf``: the optimal human).
+        arm: The robot arm (:data:`~csmisspec_theory.sweeps.config.ARMS`).
         k: The circle prior's size.
         seed: The replicate seed.
         chunk: The chunk's index within its cell.
@@ -61,6 +62,7 @@ class TaskSpec:
     cls: str
     beta: float
     beta_h: float
+    arm: str
     k: int
     seed: int
     chunk: int
@@ -81,6 +83,8 @@ class TaskSpec:
             raise InvalidArgumentError(f"TaskSpec.cls must be a paper class, got {self.cls!r}")
         check_beta(self.beta, "TaskSpec.beta")
         check_beta(self.beta_h, "TaskSpec.beta_h")
+        if self.arm not in ARMS:
+            raise InvalidArgumentError(f"TaskSpec.arm must be one of {' '.join(ARMS)}")
         check_size(self.k, "TaskSpec.k", low=3, limit=MAX_PRIOR_POINTS)
         for name in ("seed", "chunk", "start"):
             if as_int(getattr(self, name), f"TaskSpec.{name}") < 0:
@@ -125,13 +129,14 @@ def plan_tasks(config: SweepConfig) -> list[TaskSpec]:
             lava[w] = tuple(tuple(float(x) for x in row) for row in grid)
     tasks = []
     cells = itertools.product(  # the factors in FACTORS order
-        config.worlds, config.classes, config.betas, config.betas_h, config.ks, config.seeds
-    )
-    for w, cls, beta, beta_h, k, seed in cells:
+        config.worlds, config.classes, config.betas, config.betas_h, config.arms, config.ks,
+        config.seeds,
+    )  # fmt: skip
+    for w, cls, beta, beta_h, arm, k, seed in cells:
         for chunk in range(config.tasks_per_cell):
             start = chunk * config.tuples_per_task
             count = min(config.tuples_per_task, config.tuples - start)
-            ident = [_world_label(w), cls, beta.hex(), beta_h.hex(), k, seed, chunk, count]
+            ident = [_world_label(w), cls, beta.hex(), beta_h.hex(), arm, k, seed, chunk, count]
             tasks.append(
                 TaskSpec(
                     key=hashlib.sha256(json.dumps(ident).encode()).hexdigest()[:16],
@@ -141,6 +146,7 @@ def plan_tasks(config: SweepConfig) -> list[TaskSpec]:
                     cls=cls,
                     beta=beta,
                     beta_h=beta_h,
+                    arm=arm,
                     k=k,
                     seed=seed,
                     chunk=chunk,
@@ -215,6 +221,7 @@ def compute_task(spec: TaskSpec) -> Columns:
         "class": np.full(n, spec.cls, dtype=object),
         "beta": np.full(n, spec.beta, dtype=np.float64),
         "beta_h": np.full(n, spec.beta_h, dtype=np.float64),
+        "arm": np.full(n, spec.arm, dtype=object),
         "k": np.full(n, spec.k, dtype=np.int64),
         "seed": np.full(n, spec.seed, dtype=np.int64),
         "tuple_id": np.arange(spec.start, spec.start + n, dtype=np.int64),
@@ -228,42 +235,86 @@ def compute_task(spec: TaskSpec) -> Columns:
     return cols
 
 
-_MEASURES = ("entropy_h", "entropy_r", "entropy_change", "return_h", "return_r", "regret")
+_MEASURES = ("entropy_h", "entropy_r", "entropy_change", "return_r")
+
+ARM_P, ARM_P_GRID = 0.9, (0.5, 0.7, 0.9, 1.0)
+ARM_ALPHA, ARM_LAMBDA = 0.25, 0.5
+"""The arms' parameters: the robust-inference experiment's defaults (``experiments/``)."""
 
 
 def _measures(setup: Any, robot: BoolArray, human: BoolArray, spec: TaskSpec) -> Columns:
-    """The rows' measures: the optimal human's evaluation, or a Boltzmann human's expectation."""
-    from csmisspec_theory.models import BoltzmannHuman, BoltzmannRobot
-    from csmisspec_theory.models.expectation import expected_evaluation
+    """The rows' measures: the optimal human's evaluation, or a Boltzmann human's expectation.
+
+    The paper arm is the pipeline in the paper's setting; another arm swaps the robot model and,
+    with ``+cvar``, the planner of ``B_R``. ``B_H`` is always the paper's belief and ``return_h``
+    the world planner's on it, so every arm's regret has the same reference.
+    """
     from csmisspec_theory.reproduction.setup import evaluate_setup
 
     res = evaluate_setup(setup, robot, human, spec.beta, keep_probs=False)
     got = [str(c) for c in res.classification.classes()]
     if got != [spec.cls] * spec.count:
         raise AssertionError("a sampled tuple does not have its class")  # internal invariant
-    cols: Columns = {"human_choice": np.asarray(res.human_choice, dtype=np.int64)}
-    if math.isinf(spec.beta_h):
-        source: Any = res
-        cols["detection"] = np.zeros(spec.count, dtype=np.float64)
-        means = {"h": res.mean_h, "r": res.mean_r}
-    else:
-        source = expected_evaluation(
-            setup.problem,
-            robot,
-            human,
-            human_model=BoltzmannHuman(spec.beta_h),
-            robot_model=BoltzmannRobot(spec.beta),
-        )
-        cols["human_choice"] = np.full(spec.count, -1, dtype=np.int64)
-        cols["detection"] = np.asarray(source.detection, dtype=np.float64)
-        means = {side: np.stack([source.expect(m[:, j]) for j in range(3)], axis=1)
-                 for side, m in (("h", source.rows.mean_h), ("r", source.rows.mean_r))}  # fmt: skip
+    optimal = math.isinf(spec.beta_h)
+    paper: Any = res if optimal else _evaluate(setup, robot, human, spec, "paper")
+    arm = paper if spec.arm == "paper" else _evaluate(setup, robot, human, spec, spec.arm)
+    cols: Columns = {
+        "human_choice": np.asarray(res.human_choice if optimal else np.full(spec.count, -1),
+                                   dtype=np.int64),
+        "detection": np.zeros(spec.count) if optimal else np.asarray(paper.detection),
+    }  # fmt: skip
     for name in _MEASURES:
-        cols[name] = np.asarray(getattr(source, name), dtype=np.float64)
-    for side, mean in means.items():
+        cols[name] = np.asarray(getattr(arm, name), dtype=np.float64)
+    cols["return_h"] = np.asarray(paper.return_h, dtype=np.float64)
+    cvar = spec.arm.endswith("+cvar")  # B_R planned by CVaR: regret against the paper's plan
+    regret = paper.return_h - arm.return_r if cvar else arm.regret
+    cols["regret"] = np.asarray(regret, dtype=np.float64)
+    for side, source in (("h", paper), ("r", arm)):
+        mean = _means(source, side, optimal)
         for j, feat in enumerate(("lava", "goal", "alive")):
             cols[f"mean_{side}_{feat}"] = np.asarray(mean[:, j], dtype=np.float64)
     return cols
+
+
+def _evaluate(setup: Any, robot: BoolArray, human: BoolArray, spec: TaskSpec, arm: str) -> Any:
+    """One arm's evaluation: the pipeline for the optimal human, else the exact expectation."""
+    from dataclasses import replace
+
+    from csmisspec_theory.core.pipeline import evaluate
+    from csmisspec_theory.models import (
+        AvailabilityRobot,
+        BoltzmannHuman,
+        BoltzmannRobot,
+        CVaRPlanner,
+        MarginalAvailabilityRobot,
+        OptimalHuman,
+    )
+    from csmisspec_theory.models.expectation import expected_evaluation
+
+    inference, _, planning = arm.partition("+")
+    model: Any = BoltzmannRobot(spec.beta)
+    if inference == "availability":
+        model = AvailabilityRobot(ARM_P, spec.beta)
+    elif inference == "marginal":
+        model = MarginalAvailabilityRobot(ARM_P_GRID, beta=spec.beta)
+    problem = setup.problem
+    if planning:
+        cvar = CVaRPlanner(setup.features, alpha=ARM_ALPHA, lam=ARM_LAMBDA, plans=setup.master)
+        problem = replace(problem, planner=cvar)
+    kw: dict[str, Any] = {"robot_model": model, "reference_model": BoltzmannRobot(spec.beta)}
+    if math.isinf(spec.beta_h):
+        return evaluate(problem, robot, human, human_model=OptimalHuman(TIE_TOL), tol=TIE_TOL,
+                        keep_probs=False, **kw)  # fmt: skip
+    return expected_evaluation(problem, robot, human, human_model=BoltzmannHuman(spec.beta_h),
+                               tol=TIE_TOL, **kw)  # fmt: skip
+
+
+def _means(source: Any, side: str, optimal: bool) -> FloatArray:
+    """``(P, 3)`` mean parameters of ``B_H`` or ``B_R`` (expected, for a Boltzmann human)."""
+    if optimal:
+        return np.asarray(getattr(source, f"mean_{side}"), dtype=np.float64)
+    rows = getattr(source.rows, f"mean_{side}")
+    return np.stack([source.expect(rows[:, j]) for j in range(3)], axis=1)
 
 
 # --------------------------------------------------------------------------------------------
