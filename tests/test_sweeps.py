@@ -383,6 +383,25 @@ def test_two_worker_cluster_gives_the_in_process_rows(
     assert len(client.nthreads()) == 2
 
 
+def test_cluster_rows_of_a_noisy_human_and_a_robust_arm_are_the_in_process_rows(
+    tmp_path: Path, cluster: Any
+) -> None:
+    """The β_H and arm factors travel in the tasks: workers give the in-process rows bit for
+    bit (the Boltzmann human's expectations and the CVaR planner included)."""
+    client, _ = cluster
+    kw: dict[str, Any] = {
+        "worlds": (0,),
+        "classes": ("B3",),
+        "betas": (1.0,),
+        "betas_h": (math.inf, 2.0),
+        "arms": ("paper", "marginal+cvar"),
+    }
+    run_sweep(tiny(tmp_path / "here", **kw), workers=0, progress="none")
+    run = run_sweep(tiny(tmp_path / "there", **kw), client=client, progress="none")
+    assert (run.computed, run.remaining) == (8, 0)
+    same_rows(load_results(tmp_path / "there"), load_results(tmp_path / "here"))
+
+
 def test_scheduler_address_runs_on_that_cluster(
     tmp_path: Path, reference: Any, cluster: Any
 ) -> None:
