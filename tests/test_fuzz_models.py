@@ -322,6 +322,7 @@ SWEEP_TARGETS: dict[str, Target] = {
     "read_manifest": _t(sweeps.read_manifest, SWEEP),
     "done_tasks": _t(sweeps.done_tasks, SWEEP),
     "load_results": _t(sweeps.load_results, SWEEP),
+    "result_masks": _t(sweeps.result_masks, {"robot": ["0 1"], "human": ["1"]}, 2),
     "sweep_report": _t(report_in_tmp, SWEEP, write=True, figures=False),
 }
 """The public entry points of :mod:`csmisspec_theory.sweeps`, each from a valid call."""

@@ -25,13 +25,14 @@ from hypothesis import strategies as st
 
 import csmisspec_theory as cs
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, MissingExtraError
-from csmisspec_theory.reproduction import evaluate_setup, pair_masks, setup_world
+from csmisspec_theory.reproduction import evaluate_setup, setup_world
 from csmisspec_theory.sweeps import (
     SweepConfig,
     compute_task,
     load_config,
     load_results,
     plan_tasks,
+    result_masks,
     run_sweep,
     sweep_report,
 )
@@ -195,9 +196,7 @@ def test_lava_world_runs_and_editing_the_file_changes_the_sweep(tmp_path: Path) 
     # The same rows as the world given to the pipeline directly.
     prior = cs.circle_prior(12)
     setup = setup_world("w", cs.Gridworld(lava, horizon=35), prior, theta_star_at(prior))
-    pairs = [(tuple(map(int, r.split())), tuple(map(int, h.split())))
-             for r, h in zip(rows["robot"], rows["human"], strict=True)]  # fmt: skip
-    res = evaluate_setup(setup, *pair_masks(pairs, len(setup.master)), 1.0, keep_probs=False)
+    res = evaluate_setup(setup, *result_masks(rows, len(setup.master)), 1.0, keep_probs=False)
     np.testing.assert_array_equal(res.regret, rows["regret"].to_numpy())
     lava[0, 3] = 1.0
     path.write_text("\n".join(" ".join(str(x) for x in row) for row in lava))
@@ -215,16 +214,26 @@ def test_rows_are_the_pipelines_evaluation_of_their_tuples(reference: Any) -> No
         prior = cs.circle_prior(12)
         setup = setup_world(world, cs.paper_gridworlds()[int(world.split()[1])], prior,
                             theta_star_at(prior))  # fmt: skip
-        pairs = [
-            (tuple(map(int, r.split())), tuple(map(int, h.split())))
-            for r, h in zip(part["robot"], part["human"], strict=True)
-        ]
-        r, h = pair_masks(pairs, len(setup.master))
+        r, h = result_masks(part, len(setup.master))
         res = evaluate_setup(setup, r, h, float(beta), keep_probs=False)
         assert [str(c) for c in res.classification.classes()] == list(part["class"])
         np.testing.assert_array_equal(res.regret, part["regret"].to_numpy())
         np.testing.assert_array_equal(res.entropy_change, part["entropy_change"].to_numpy())
         np.testing.assert_array_equal(res.human_choice, part["human_choice"].to_numpy())
+
+
+@pytest.mark.parametrize(
+    ("rows", "message"),
+    [
+        ({"robot": ["0 1"]}, "rows must hold a 'human' column"),
+        ({"robot": ["0 3"], "human": ["0"]}, r"robot\[0\] = '0 3' has an index outside 0 … 2"),
+        ({"robot": ["0"], "human": ["-1"]}, "human.0. = '-1' has an index outside"),
+        ({"robot": ["0 x"], "human": ["0"]}, r"robot\[0\] is not a list of indices"),
+    ],
+)
+def test_result_masks_refuse_bad_rows(rows: dict[str, list[str]], message: str) -> None:
+    with pytest.raises(InvalidArgumentError, match=message):
+        result_masks(rows, 3)
 
 
 def test_every_row_once_with_its_cell_ids(reference: Any) -> None:

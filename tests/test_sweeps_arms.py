@@ -28,8 +28,14 @@ from csmisspec_theory.models import (
     OptimalHuman,
 )
 from csmisspec_theory.models.expectation import expected_evaluation
-from csmisspec_theory.reproduction import pair_masks, setup_world
-from csmisspec_theory.sweeps import SweepConfig, load_results, parse_config, run_sweep
+from csmisspec_theory.reproduction import setup_world
+from csmisspec_theory.sweeps import (
+    SweepConfig,
+    load_results,
+    parse_config,
+    result_masks,
+    run_sweep,
+)
 from csmisspec_theory.sweeps.config import ARMS
 from csmisspec_theory.worlds.gridworld import theta_star_at
 
@@ -56,14 +62,6 @@ def rows(tmp_path_factory: pytest.TempPathFactory) -> Any:
 def setup() -> Any:
     prior = cs.circle_prior(12)
     return setup_world("world 0", cs.paper_gridworlds()[0], prior, theta_star_at(prior))
-
-
-def _masks(part: Any, n: int) -> tuple[np.ndarray, np.ndarray]:
-    pairs = [
-        (tuple(map(int, r.split())), tuple(map(int, h.split())))
-        for r, h in zip(part["robot"], part["human"], strict=True)
-    ]
-    return pair_masks(pairs, n)
 
 
 def _direct(setup: Any, arm: str, beta_h: float, r: np.ndarray, h: np.ndarray) -> Any:
@@ -94,7 +92,7 @@ def test_an_arm_row_is_the_pipeline_with_that_robot(
     part = rows[(rows["arm"] == arm) & (rows["beta_h"] == beta_h)].sort_values(
         ["class", "tuple_id"]
     )
-    r, h = _masks(part, len(setup.master))
+    r, h = result_masks(part, len(setup.master))
     got = _direct(setup, arm, beta_h, r, h)
     paper = _direct(setup, "paper", beta_h, r, h)
     for name in ("entropy_h", "entropy_r", "entropy_change", "return_r"):

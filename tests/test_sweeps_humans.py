@@ -19,8 +19,15 @@ from csmisspec_theory.core.pipeline import evaluate
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.models import BoltzmannRobot
 from csmisspec_theory.models.humans import GivenChoices
-from csmisspec_theory.reproduction import evaluate_setup, pair_masks, setup_world
-from csmisspec_theory.sweeps import SweepConfig, load_results, parse_config, plan_tasks, run_sweep
+from csmisspec_theory.reproduction import evaluate_setup, setup_world
+from csmisspec_theory.sweeps import (
+    SweepConfig,
+    load_results,
+    parse_config,
+    plan_tasks,
+    result_masks,
+    run_sweep,
+)
 from csmisspec_theory.worlds.gridworld import theta_star_at
 
 pd = pytest.importorskip("pandas")
@@ -59,14 +66,6 @@ def setup() -> Any:
     return setup_world("world 0", cs.paper_gridworlds()[0], prior, theta_star_at(prior))
 
 
-def _masks(part: Any, n: int) -> tuple[np.ndarray, np.ndarray]:
-    pairs = [
-        (tuple(map(int, r.split())), tuple(map(int, h.split())))
-        for r, h in zip(part["robot"], part["human"], strict=True)
-    ]
-    return pair_masks(pairs, n)
-
-
 def test_every_beta_h_evaluates_the_same_tuples(rows: Any) -> None:
     """The draw is keyed by world, class, K, seed and chunk: β_H changes the human, not the
     tuples, so the levels compare on the same tuples."""
@@ -80,7 +79,7 @@ def test_every_beta_h_evaluates_the_same_tuples(rows: Any) -> None:
 
 def test_the_optimal_human_rows_are_the_paper_setting(rows: Any, setup: Any) -> None:
     part = rows[rows["beta_h"] == math.inf]
-    r, h = _masks(part, len(setup.master))
+    r, h = result_masks(part, len(setup.master))
     res = evaluate_setup(setup, r, h, 1.0, keep_probs=False)
     np.testing.assert_array_equal(res.regret, part["regret"].to_numpy())
     np.testing.assert_array_equal(res.entropy_change, part["entropy_change"].to_numpy())
@@ -96,7 +95,7 @@ def test_a_boltzmann_human_row_is_the_sum_over_its_choices(rows: Any, setup: Any
     checked = 0
     for beta_h in BETAS_H[1:]:
         part = rows[rows["beta_h"] == beta_h]
-        r, h = _masks(part, len(setup.master))
+        r, h = result_masks(part, len(setup.master))
         assert (part["human_choice"] == -1).all()
         for i in range(len(part)):
             options = np.flatnonzero(h[i])

@@ -16,7 +16,7 @@ from csmisspec_theory.sweeps.config import (
     load_config,
     parse_config,
 )
-from csmisspec_theory.sweeps.report import SweepReport, load_results, sweep_report
+from csmisspec_theory.sweeps.report import SweepReport, load_results, result_masks, sweep_report
 from csmisspec_theory.sweeps.run import SweepRun, run_sweep
 from csmisspec_theory.sweeps.storage import done_tasks, prepare_folder, read_manifest
 from csmisspec_theory.sweeps.tasks import TaskSpec, compute_task, plan_tasks
@@ -36,6 +36,7 @@ __all__ = [
     "plan_tasks",
     "prepare_folder",
     "read_manifest",
+    "result_masks",
     "run_sweep",
     "sweep_report",
 ]

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from csmisspec_theory.core.choices import PAPER_CLASSES
 from csmisspec_theory.errors import InvalidArgumentError, require
@@ -24,10 +25,11 @@ from csmisspec_theory.reproduction.formats import csv_table, markdown_table
 from csmisspec_theory.reproduction.statistics import summary_stats
 from csmisspec_theory.sweeps.config import FACTORS
 from csmisspec_theory.sweeps.storage import DATA, MANIFEST, read_manifest
-from csmisspec_theory.validation import as_path, check_flag
+from csmisspec_theory.validation import as_path, check_flag, check_size
 
-__all__ = ["SweepReport", "load_results", "sweep_report"]
+__all__ = ["SweepReport", "load_results", "result_masks", "sweep_report"]
 
+BoolArray = npt.NDArray[np.bool_]
 CLASS_NAMES = [str(c) for c in PAPER_CLASSES]
 STATS = ["n", "mean", "std", "median", "q1", "q3", "min", "max"]
 MEASURES = ("entropy_change", "regret", "detection")
@@ -62,6 +64,48 @@ def load_results(folder: str | Path) -> Any:
     if missing:
         raise InvalidArgumentError(f"{str(root)!r}: the task files lack the columns {missing}")
     return frame.sort_values(order, kind="stable").reset_index(drop=True)
+
+
+def result_masks(rows: Any, n: int) -> tuple[BoolArray, BoolArray]:
+    """The ``(C_R, C_H)`` masks ``(P, n)`` of result rows, to evaluate the same tuples again.
+
+    They are read from the rows' ``robot`` and ``human`` columns (master indices,
+    space-separated).
+
+    Args:
+        rows: :func:`load_results`' frame, a part of it, or any mapping with those two columns.
+        n: The size of the world's master set.
+
+    Raises:
+        InvalidArgumentError: When a column is missing or an index is not in ``0 … n − 1``.
+
+    Examples:
+        >>> r, h = result_masks({"robot": ["0 2"], "human": ["1 2"]}, 3)
+        >>> r.tolist(), h.tolist()
+        ([[True, False, True]], [[False, True, True]])
+    """
+    size = check_size(n, "n", low=1, limit=10**6)
+    masks = []
+    for side in ("robot", "human"):
+        try:
+            column = list(rows[side])
+        except (KeyError, TypeError):
+            raise InvalidArgumentError(f"rows must hold a {side!r} column") from None
+        mask = np.zeros((len(column), size), dtype=bool)
+        for i, text in enumerate(column):
+            try:
+                members = [int(x) for x in str(text).split()]
+            except ValueError:
+                raise InvalidArgumentError(
+                    f"{side}[{i}] is not a list of indices: {text!r}"
+                ) from None
+            if any(not 0 <= m < size for m in members):
+                raise InvalidArgumentError(
+                    f"{side}[{i}] = {text!r} has an index outside 0 … {size - 1}"
+                )
+            mask[i, members] = True
+        masks.append(mask)
+    return masks[0], masks[1]
 
 
 @dataclass(frozen=True, eq=False)
