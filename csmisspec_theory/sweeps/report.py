@@ -88,9 +88,15 @@ def result_masks(rows: Any, n: int) -> tuple[BoolArray, BoolArray]:
     masks = []
     for side in ("robot", "human"):
         try:
-            column = list(rows[side])
-        except (KeyError, TypeError):
-            raise InvalidArgumentError(f"rows must hold a {side!r} column") from None
+            values = rows[side]
+            if isinstance(values, str | bytes):
+                raise TypeError
+            column = list(values)
+        except (KeyError, IndexError, TypeError, ValueError):
+            raise InvalidArgumentError(
+                f"rows must hold a {side!r} column (a results frame or a mapping of columns), "
+                f"got {type(rows).__name__}"
+            ) from None
         mask = np.zeros((len(column), size), dtype=bool)
         for i, text in enumerate(column):
             try:
