@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import networkx as nx
 import numpy as np
 import numpy.typing as npt
 
@@ -64,25 +65,22 @@ def kernel_of(world: Gridworld) -> Kernel:
     return Kernel(
         succ,
         np.ascontiguousarray(world.features.reshape(n_states, 3)),
-        depths(succ, world.state_index(world.start)),
+        depths(world),
         tuple(offsets),
         irregular,
         columns,
     )
 
 
-def depths(succ: IntArray, start: int) -> IntArray:
-    """The fewest moves from ``start`` to each state (breadth first over ``succ``)."""
-    n_states = succ.shape[0]
-    depth = np.full(n_states, n_states, dtype=np.intp)  # n_states: beyond every reach
-    depth[start] = 0
-    frontier = np.array([start], dtype=np.intp)
-    for d in range(1, n_states):
-        nxt = np.unique(succ[frontier])
-        frontier = nxt[depth[nxt] == n_states]
-        if frontier.size == 0:
-            break
-        depth[frontier] = d
+def depths(world: Gridworld) -> IntArray:
+    """The fewest moves from the start to each state (breadth first over the state graph).
+
+    A state the start never reaches gets ``world.n_states``, beyond every reach.
+    """
+    lengths = nx.single_source_shortest_path_length(world.graph, world.start)
+    depth = np.full(world.n_states, world.n_states, dtype=np.intp)
+    for cell, d in lengths.items():
+        depth[world.state_index(cell)] = d
     return depth
 
 
