@@ -229,6 +229,7 @@ def test_rows_are_the_pipelines_evaluation_of_their_tuples(reference: Any) -> No
         ({"robot": ["0 3"], "human": ["0"]}, r"robot\[0\] = '0 3' has an index outside 0 … 2"),
         ({"robot": ["0"], "human": ["-1"]}, "human.0. = '-1' has an index outside"),
         ({"robot": ["0 x"], "human": ["0"]}, r"robot\[0\] is not a list of indices"),
+        ({"robot": ["0", "1"], "human": ["0"]}, "2 robot sets and 1 human sets"),
     ],
 )
 def test_result_masks_refuse_bad_rows(rows: dict[str, list[str]], message: str) -> None:

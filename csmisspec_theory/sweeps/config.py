@@ -217,7 +217,7 @@ class SweepConfig:
             raw = getattr(self, factor.attribute)
             values = _factor_values(factor, raw)
             object.__setattr__(self, factor.attribute, values)
-        if any(a != "paper" and not a.startswith("paper+") for a in self.arms) and any(
+        if any(a.partition("+")[0] != "paper" for a in self.arms) and any(
             math.isinf(b) for b in self.betas
         ):
             raise InvalidArgumentError(

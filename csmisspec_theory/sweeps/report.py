@@ -22,6 +22,7 @@ import numpy.typing as npt
 from csmisspec_theory.core.choices import PAPER_CLASSES
 from csmisspec_theory.errors import InvalidArgumentError, require
 from csmisspec_theory.reproduction.formats import csv_table, markdown_table
+from csmisspec_theory.reproduction.setup import pair_masks
 from csmisspec_theory.reproduction.statistics import summary_stats
 from csmisspec_theory.sweeps.config import FACTORS
 from csmisspec_theory.sweeps.storage import DATA, MANIFEST, read_manifest
@@ -85,33 +86,38 @@ def result_masks(rows: Any, n: int) -> tuple[BoolArray, BoolArray]:
         ([[True, False, True]], [[False, True, True]])
     """
     size = check_size(n, "n", low=1, limit=10**6)
-    masks = []
-    for side in ("robot", "human"):
+    robot, human = (_indices(rows, side, size) for side in ("robot", "human"))
+    if len(robot) != len(human):
+        raise InvalidArgumentError(
+            f"rows hold {len(robot)} robot sets and {len(human)} human sets; give one of each a row"
+        )
+    return pair_masks(list(zip(robot, human, strict=True)), size)
+
+
+def _indices(rows: Any, side: str, size: int) -> list[tuple[int, ...]]:
+    """The master indices of each row's set in column ``side``, checked against ``size``."""
+    try:
+        values = rows[side]
+        if isinstance(values, str | bytes):
+            raise TypeError
+        column = list(values)
+    except (KeyError, IndexError, TypeError, ValueError):
+        raise InvalidArgumentError(
+            f"rows must hold a {side!r} column (a results frame or a mapping of columns), "
+            f"got {type(rows).__name__}"
+        ) from None
+    out = []
+    for i, text in enumerate(column):
         try:
-            values = rows[side]
-            if isinstance(values, str | bytes):
-                raise TypeError
-            column = list(values)
-        except (KeyError, IndexError, TypeError, ValueError):
+            members = tuple(int(x) for x in str(text).split())
+        except ValueError:
+            raise InvalidArgumentError(f"{side}[{i}] is not a list of indices: {text!r}") from None
+        if any(not 0 <= m < size for m in members):
             raise InvalidArgumentError(
-                f"rows must hold a {side!r} column (a results frame or a mapping of columns), "
-                f"got {type(rows).__name__}"
-            ) from None
-        mask = np.zeros((len(column), size), dtype=bool)
-        for i, text in enumerate(column):
-            try:
-                members = [int(x) for x in str(text).split()]
-            except ValueError:
-                raise InvalidArgumentError(
-                    f"{side}[{i}] is not a list of indices: {text!r}"
-                ) from None
-            if any(not 0 <= m < size for m in members):
-                raise InvalidArgumentError(
-                    f"{side}[{i}] = {text!r} has an index outside 0 … {size - 1}"
-                )
-            mask[i, members] = True
-        masks.append(mask)
-    return masks[0], masks[1]
+                f"{side}[{i}] = {text!r} has an index outside 0 … {size - 1}"
+            )
+        out.append(members)
+    return out
 
 
 @dataclass(frozen=True, eq=False)

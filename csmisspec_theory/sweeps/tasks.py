@@ -237,9 +237,10 @@ def compute_task(spec: TaskSpec) -> Columns:
 
 _MEASURES = ("entropy_h", "entropy_r", "entropy_change", "return_r")
 
-ARM_P, ARM_P_GRID = 0.9, (0.5, 0.7, 0.9, 1.0)
-ARM_ALPHA, ARM_LAMBDA = 0.25, 0.5
-"""The arms' parameters: the robust-inference experiment's defaults (``experiments/``)."""
+ARM_P_GRID = (0.5, 0.7, 0.9, 1.0)
+"""The ``marginal`` arm's grid of ``p`` (the robust-inference experiment's). The other arms use
+the models' defaults: ``AvailabilityRobot``'s ``p = 0.9``, ``CVaRPlanner``'s ``α = 0.25`` and
+``λ = 0.5``."""
 
 
 def _measures(setup: Any, robot: BoolArray, human: BoolArray, spec: TaskSpec) -> Columns:
@@ -249,17 +250,21 @@ def _measures(setup: Any, robot: BoolArray, human: BoolArray, spec: TaskSpec) ->
     with ``+cvar``, the planner of ``B_R``. ``B_H`` is always the paper's belief and ``return_h``
     the world planner's on it, so every arm's regret has the same reference.
     """
+    from csmisspec_theory.core.masks import classify_masks
     from csmisspec_theory.reproduction.setup import evaluate_setup
 
-    res = evaluate_setup(setup, robot, human, spec.beta, keep_probs=False)
-    got = [str(c) for c in res.classification.classes()]
-    if got != [spec.cls] * spec.count:
-        raise AssertionError("a sampled tuple does not have its class")  # internal invariant
     optimal = math.isinf(spec.beta_h)
-    paper: Any = res if optimal else _evaluate(setup, robot, human, spec, "paper")
+    if optimal:  # the paper's setting, which classifies the tuples on the way
+        paper: Any = evaluate_setup(setup, robot, human, spec.beta, keep_probs=False)
+        classification = paper.classification
+    else:
+        paper = _evaluate(setup, robot, human, spec, "paper")
+        classification = classify_masks(setup.values, robot, human, tol=TIE_TOL)
+    if [str(c) for c in classification.classes()] != [spec.cls] * spec.count:
+        raise AssertionError("a sampled tuple does not have its class")  # internal invariant
     arm = paper if spec.arm == "paper" else _evaluate(setup, robot, human, spec, spec.arm)
     cols: Columns = {
-        "human_choice": np.asarray(res.human_choice if optimal else np.full(spec.count, -1),
+        "human_choice": np.asarray(paper.human_choice if optimal else np.full(spec.count, -1),
                                    dtype=np.int64),
         "detection": np.zeros(spec.count) if optimal else np.asarray(paper.detection),
     }  # fmt: skip
@@ -294,12 +299,12 @@ def _evaluate(setup: Any, robot: BoolArray, human: BoolArray, spec: TaskSpec, ar
     inference, _, planning = arm.partition("+")
     model: Any = BoltzmannRobot(spec.beta)
     if inference == "availability":
-        model = AvailabilityRobot(ARM_P, spec.beta)
+        model = AvailabilityRobot(beta=spec.beta)
     elif inference == "marginal":
         model = MarginalAvailabilityRobot(ARM_P_GRID, beta=spec.beta)
     problem = setup.problem
     if planning:
-        cvar = CVaRPlanner(setup.features, alpha=ARM_ALPHA, lam=ARM_LAMBDA, plans=setup.master)
+        cvar = CVaRPlanner(setup.features, plans=setup.master)
         problem = replace(problem, planner=cvar)
     kw: dict[str, Any] = {"robot_model": model, "reference_model": BoltzmannRobot(spec.beta)}
     if math.isinf(spec.beta_h):
