@@ -1,6 +1,6 @@
 """The house's shape (issue 10): layers import only downwards; modules stay small.
 
-Layers, from the bottom: ``errors``/``validation``/``version``; ``core`` (the formal layer,
+Layers, from the bottom: ``errors``/``validation``/``version``/``simd``; ``core`` (the formal layer,
 domain-free); ``worlds``; ``models`` (humans and robots); ``feedback``; ``reproduction`` and
 ``sweeps`` and ``plotting`` (it draws what a run computed); then ``strategies`` and the command
 line. A module may import its own
@@ -20,6 +20,7 @@ LAYERS: dict[str, int] = {
     "errors": 0,
     "validation": 0,
     "version": 0,
+    "simd": 0,
     "core": 1,
     "worlds": 2,
     "models": 3,

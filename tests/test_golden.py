@@ -1,82 +1,154 @@
-"""Golden checksums: the reproduction's text outputs, byte for byte (issue 10's acceptance).
+"""Goldens that travel: the reproduction's outputs against the committed ones, by meaning.
 
-The SHA-256 of every CSV, Markdown and ``claims.json`` file written by ``csmisspec reproduce``
-in the default configuration (figures off: they are compared by eye) and in the ``--smoke``
-preset, recorded from ``main`` before the pipeline refactor. A change to any of them must come
-in a commit that says which numbers changed and why, and updates this table. Changed since:
-the large run's files (``samples_large.csv``, ``classes.*``, ``claims.*``, ``summary.md``) when
-the large run moved to the vectorised sampler and 10,000 tuples per class (issue 15).
+``tests/goldens/default`` and ``tests/goldens/smoke`` hold every CSV, Markdown and JSON file
+``csmisspec reproduce`` writes (figures off; ``metadata.json`` holds times and versions), as
+recorded by ``scripts/record_goldens.py``. SPEC §4's promise is what is tested:
+
+* across machines, :func:`~csmisspec_theory.reproduction.compare.compare_folders`: integers,
+  strings, classes, counts and every part of every claim verdict equal, floats within a
+  relative 1e-9 (absolute floor 1e-12), Markdown numbers within one unit of their last printed
+  digit; a mismatch names the file, row, column and both values;
+* on one machine, in one test session: two runs are byte-identical.
+
+A change to the recorded numbers comes in a commit that says which numbers changed and why
+and reruns ``scripts/record_goldens.py``. CI reruns this file at every lower numpy SIMD
+dispatch level of its machine (``NPY_DISABLE_CPU_FEATURES``, see ``csmisspec_theory.simd``).
 """
 
 from __future__ import annotations
 
 import dataclasses
-import hashlib
+import json
+import lzma
+import shutil
 from pathlib import Path
 
 import pytest
 
 from csmisspec_theory import ReproductionConfig, reproduce
+from csmisspec_theory.reproduction.compare import compare_folders, floats_agree
 
-DEFAULT = {
-    "classes.csv": "7ecfa0786bda12002bc1712631350086b86e2c4abc3bf9378757bd6237d48877",
-    "exact.csv": "5be3a30e9070f23b9cdaadae9b47501fb730734f647b01a7eb38a6f05e3bc09b",
-    "goal_bias.csv": "91cf288489738658c55167a2d0fb902171f5c67d9c94fafad4bbd31fcf602d27",
-    "samples.csv": "59fe72219a4dbdb8b1b07d3227eebf5ddb88b5170ce55e12da3497694106f8d8",
-    "samples_large.csv": "eddec8f727028b7fe0344a28f70e6af383cea9cd0344e96defdaeeeba08f2d63",
-    "table2_entropy.csv": "a032427ea0ffeaf0b77a97211ba08c5ae40311c2a7ac0b5153e801bbc65284e8",
-    "table3_regret.csv": "a5c0971ec94c0da65a09c146e133c12593612c1bad78d89d05c161936f4c596d",
-    "table4_regret.csv": "0163a8ae5416ccc3c63ebeb9582e8f7511904c5ad084ab80aa04468d8d3697d5",
-    "claims.md": "e9098de6fccb1bb1461d543d2ec6868a69c62c24eb6bacc654892f19ccd74de0",
-    "classes.md": "423ad8d96de8dcf24d507dd3360fb517edd7426e90e048250ecb938a7daf47be",
-    "exact.md": "0800e504d5d606b37836532e0f5b9a200215ce8b4d68cb23201ab3dde5161b97",
-    "goal_bias.md": "ff1fba7e0a4d94ba026189a643968bee55f0a3bbf45b1ce50363440a2795b432",
-    "summary.md": "6bb3302d33bec3a6f2ba580d719c2ce5275baf553da9169216e8b4d83e5eebd8",
-    "table2_entropy.md": "466af5bc644ef8ef023c5b6fdd0507c1963a0b7a24018727977e65776d2146d3",
-    "table3_regret.md": "972e592efeb6d4e1abb3827249d23f532895966bb56bde666b994a728d807cb4",
-    "table4_regret.md": "04965cfaa7c10f966e7e650484fdf2f21897bb1a06a5e790fc35f32dbe4217d4",
-    "claims.json": "124ebda952e3d280b5f541cbc848315e0825a7b2b9e18950abfe98a6ab4ea540",
-}
-
-SMOKE = {
-    "claims.json": "2d57b2b7a4f7c3fc137d246d4684848feed5a3e6c0e5faeaaec3aa5c57bf4bdf",
-    "claims.md": "8540d481a70de3f7c18a04d04238733515a49844fe0c1ef5aafda2df8ce5bc8b",
-    "classes.csv": "4371579fb86076c5c86e050e13f02426e731cd5de225f00a2cbb90b6bf9492c8",
-    "classes.md": "46f473fc9657c6211a25ddd89a50ed7dba04f89977b58cc517c63fee1b22895d",
-    "exact.csv": "2178042dec91ad7b89e0e106ac10705c0a225d59b438eae96e8a59fa0a79bf13",
-    "exact.md": "ef3e0a7b2b6f029a920aabaa54c10643381b5b7b7c23becf2cb505f2fe29b7ae",
-    "goal_bias.csv": "e43abff0d9a52bd69b6aebd0af61f3eeb1bbf1a0fc2bd9ef694f53eb2123c784",
-    "goal_bias.md": "ff1fba7e0a4d94ba026189a643968bee55f0a3bbf45b1ce50363440a2795b432",
-    "samples.csv": "bf83640717493f4fef81db92f98b83ed50699f86edefec69cf0ff22ac6a8b66d",
-    "samples_large.csv": "b616e5116281a8d1deb6e221a0a06dc343c963f3b578a05a8cf996f5049b588d",
-    "summary.md": "8a11e8def3a93bef9013d1b21ce161fccf980b6b0a107dc7340d9920ccf9585a",
-    "table2_entropy.csv": "a574345aec2cabd672ee83c55aa6c94c6e3abedb9896bce5ea09a6c2061d9232",
-    "table2_entropy.md": "ed43289d496aee816ec4c3389ab945ff6334f4009b6c4b016e8349a88f354856",
-    "table3_regret.csv": "9ebe544d6db62d313ae0e37b0ec8069992c45a9f7c82730fe0b113fbc0c1f775",
-    "table3_regret.md": "2b590c977b7dc7464d91d64c05d9740d65e9d92cf5a635fe2bb1ee83c51a043b",
-    "table4_regret.csv": "b80246e52009073c939874c1d77b23ac52c445b0209c5e535fcc2f347b4aa3a9",
-    "table4_regret.md": "a28a3cc35cb30c5f8c0878d222afb1954e38e62517acd5c1c0f2dfac9d4b55b2",
-}
+GOLDENS = Path(__file__).parent / "goldens"
 
 
-def _digests(folder: Path) -> dict[str, str]:
-    return {
-        p.name: hashlib.sha256(p.read_bytes()).hexdigest()
-        for p in sorted(folder.iterdir())
-        if p.suffix in (".csv", ".md") or p.name == "claims.json"
-    }
-
-
-@pytest.mark.parametrize(
-    ("config", "expected"),
-    [
-        pytest.param(ReproductionConfig(), DEFAULT, id="default"),
-        pytest.param(ReproductionConfig.smoke(), SMOKE, id="smoke"),
-    ],
-)
-def test_reproduction_text_outputs_are_byte_identical(
-    tmp_path: Path, config: ReproductionConfig, expected: dict[str, str]
-) -> None:
-    out = tmp_path / "results"
+def _run(config: ReproductionConfig, out: Path) -> Path:
     reproduce(dataclasses.replace(config, figures=False), out)
-    assert _digests(out) == expected
+    return out
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return _run(ReproductionConfig.smoke(), tmp_path_factory.mktemp("smoke") / "results")
+
+
+@pytest.mark.parametrize("name", ["default", "smoke"])
+def test_reproduction_outputs_equal_the_recorded_ones_by_meaning(
+    tmp_path: Path, smoke_run: Path, name: str
+) -> None:
+    out = smoke_run if name == "smoke" else _run(ReproductionConfig(), tmp_path / "results")
+    mismatches = compare_folders(GOLDENS / name, out)
+    assert not mismatches, "\n".join(str(m) for m in mismatches)
+
+
+def test_two_runs_in_one_session_are_byte_identical(tmp_path: Path, smoke_run: Path) -> None:
+    again = _run(ReproductionConfig.smoke(), tmp_path / "again")
+    names = sorted(p.name for p in smoke_run.iterdir() if p.name != "metadata.json")
+    assert names == sorted(p.name for p in again.iterdir() if p.name != "metadata.json")
+    differing = [n for n in names if (smoke_run / n).read_bytes() != (again / n).read_bytes()]
+    assert differing == []
+
+
+def test_goldens_hold_every_text_output(smoke_run: Path) -> None:
+    written = {p.name for p in smoke_run.iterdir() if p.suffix in (".csv", ".md", ".json")}
+    recorded = {p.name.removesuffix(".xz") for p in (GOLDENS / "smoke").iterdir()}
+    assert written - {"metadata.json"} == recorded
+    assert {p.name.removesuffix(".xz") for p in (GOLDENS / "default").iterdir()} == recorded
+
+
+# The comparison itself: a check that can fail, on planted changes of each kind.
+
+
+@pytest.fixture
+def copy(tmp_path: Path) -> Path:
+    target = tmp_path / "copy"
+    shutil.copytree(GOLDENS / "smoke", target)
+    return target
+
+
+def _edit(path: Path, old: str, new: str) -> None:
+    text = path.read_text(encoding="utf-8")
+    assert old in text
+    path.write_text(text.replace(old, new, 1), encoding="utf-8")
+
+
+def _first_float_cell(path: Path) -> tuple[str, str, int]:
+    header, *rows = path.read_text(encoding="utf-8").splitlines()
+    column = header.split(",").index("entropy_change")
+    return rows[0], rows[0].split(",")[column], column
+
+
+def test_a_float_within_the_tolerance_passes_and_beyond_it_fails(copy: Path) -> None:
+    row, text, _ = _first_float_cell(copy / "samples.csv")
+    value = float(text)
+    _edit(copy / "samples.csv", row, row.replace(text, repr(value * (1 + 4e-10)), 1))
+    assert compare_folders(GOLDENS / "smoke", copy) == []
+    row2 = (copy / "samples.csv").read_text(encoding="utf-8").splitlines()[1]
+    moved = repr(value * (1 + 3e-9))
+    _edit(copy / "samples.csv", row2, row2.replace(row2.split(",")[6], moved, 1))
+    (mismatch,) = compare_folders(GOLDENS / "smoke", copy)
+    assert (mismatch.file, mismatch.where, mismatch.actual) == (
+        "samples.csv",
+        "row 1, column 'entropy_change'",
+        moved,
+    )
+
+
+def test_a_changed_class_or_count_fails(copy: Path) -> None:
+    lines = (copy / "samples.csv").read_text(encoding="utf-8").splitlines()
+    fields = lines[1].split(",")
+    assert fields[3] == "A1"
+    _edit(copy / "samples.csv", lines[1], ",".join([*fields[:3], "A3", *fields[4:]]))
+    assert [str(m) for m in compare_folders(GOLDENS / "smoke", copy)] == [
+        "samples.csv, row 1, column 'class': expected A1, got A3"
+    ]
+
+
+def test_every_part_of_a_verdict_is_compared(copy: Path) -> None:
+    claims = json.loads((copy / "claims.json").read_text(encoding="utf-8"))
+    part = next(iter(claims["C4"]["parts"]))
+    claims["C4"]["parts"][part] = not claims["C4"]["parts"][part]
+    (copy / "claims.json").write_text(json.dumps(claims, indent=2), encoding="utf-8")
+    (mismatch,) = compare_folders(GOLDENS / "smoke", copy)
+    assert mismatch.where == f"C4.parts.{part}"
+
+
+def test_markdown_numbers_may_round_the_other_way_in_their_last_digit(copy: Path) -> None:
+    path = copy / "table2_entropy.md"
+    text = path.read_text(encoding="utf-8")
+    line = next(ln for ln in text.splitlines() if ln.startswith("| A1"))
+    number = line.split("|")[2].strip()
+    digits = len(number.partition(".")[2])
+    bumped = f"{float(number.replace('−', '-')) + 10.0**-digits:.{digits}f}".replace("-", "−")
+    if "−" not in number:
+        bumped = bumped.replace("−", "-")
+    _edit(path, line, line.replace(number, bumped, 1))
+    assert compare_folders(GOLDENS / "smoke", copy) == []
+    _edit(path, bumped, f"{float(bumped.replace('−', '-')) + 3 * 10.0**-digits:.{digits}f}")
+    assert [m.file for m in compare_folders(GOLDENS / "smoke", copy)] == ["table2_entropy.md"]
+
+
+def test_a_missing_file_and_a_compressed_file_are_handled(copy: Path) -> None:
+    (copy / "goal_bias.md").unlink()
+    (copy / "samples.csv.xz").write_bytes(lzma.compress((copy / "samples.csv").read_bytes()))
+    (copy / "samples.csv").unlink()
+    assert [(m.file, m.where) for m in compare_folders(GOLDENS / "smoke", copy)] == [
+        ("goal_bias.md", "(file)")
+    ]
+
+
+def test_floats_agree_is_relative_with_a_floor() -> None:
+    assert floats_agree(1e6, 1e6 * (1 + 9e-10))
+    assert not floats_agree(1e6, 1e6 * (1 + 2e-9))
+    assert floats_agree(3e-17, -1e-17)
+    assert not floats_agree(0.0, 1e-6)
+    assert not floats_agree(float("inf"), 1e308)
