@@ -39,11 +39,13 @@ certainty (``p_j = 1``, the chosen one included) merge into the exponential kern
 
 so ``log(p_i / A)`` is the ordinary log-likelihood of ``i`` in the certain subset (``p ≡ 1``
 gives the paper's posterior bit for bit) and the remaining integral ``J ∈ (0, 1]`` is computed
-by the trapezoid rule in ``u = log t`` on ``[−37, 3.7]`` with step ``1/4`` (163 nodes). The
-integrand is entire in ``u`` and bounded in the strip ``|Im u| < π/2``, so the rule converges
-geometrically (error ``≈ e^{−π²/h}``); the tails cost at most ``e^{−37}`` and ``e^{−40}``.
-Huge gaps ``β (r_j − r_i)`` only move a factor's step out of the window (its exponent is clipped
-before it can overflow). The tests check it against enumeration of all subsets to ``1e-10``.
+to a relative accuracy of about ``1e-13`` by
+:func:`~csmisspec_theory.models.availability_integral.log_availability_integral` (log-space
+integrand in ``u = log t``, rigorous tails, panels pruned by a bound, adaptive Gauss–Kronrod).
+**Contract:** every log-likelihood within ``1e-9`` absolute, so every probability within a
+relative ``1e-9``, for every accepted input (gaps of thousands of nats, ``p`` from ``1e-12`` to
+``1 − 1e-12``, ``β`` up to its limit); the tests check it against enumeration of all subsets
+and against mpmath at 50 digits.
 """
 
 from __future__ import annotations
@@ -66,6 +68,7 @@ from csmisspec_theory.errors import (
     InvalidArgumentError,
     InvalidTypeError,
 )
+from csmisspec_theory.models.availability_integral import log_availability_integral
 from csmisspec_theory.validation import (
     as_array,
     bool_mask,
@@ -90,13 +93,6 @@ __all__ = [
 FloatArray = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 IntArray = npt.NDArray[np.intp]
-
-# Trapezoid nodes in u = log t for J = ∫ e^{-t} Π (q_j + p_j e^{-b_j t}) dt.
-_U_LO, _U_HI, _U_STEP = -37.0, 3.7, 0.25
-_NODES: FloatArray = readonly(np.arange(_U_LO, _U_HI + 1e-12, _U_STEP))
-_T_NODES: FloatArray = readonly(np.exp(_NODES))  # t = e^u
-_KERNEL: FloatArray = readonly(_U_STEP * np.exp(_NODES - _T_NODES))  # h e^{u − e^u}
-_LOG_B_CLIP = 690.0  # e^{-b t} is 0 at every node past this; clipping keeps b·t finite
 
 
 def _finite_beta(beta: object, who: str) -> float:
@@ -286,15 +282,7 @@ def _log_tail_integral(
     xc = x[:, certain]
     top = xc.max(axis=1, keepdims=True)
     lse = top[:, 0] + np.log(np.exp(xc - top).sum(axis=1))  # (K,)
-    log_b = np.minimum(x[:, uncertain] - lse[:, None], _LOG_B_CLIP)  # (K, J)
-    pj = pa[uncertain]
-    with np.errstate(under="ignore"):
-        decay = np.exp(-np.exp(log_b)[:, :, None] * _T_NODES[None, None, :])  # (K, J, M)
-        factors = (1.0 - pj)[None, :, None] + pj[None, :, None] * decay
-        integrand = np.prod(factors, axis=1)  # (K, M), each in [Π q_j, 1]
-        total = integrand @ _KERNEL
-    out: FloatArray = np.log(total)
-    return out
+    return log_availability_integral(x[:, uncertain] - lse[:, None], pa[uncertain])
 
 
 def robust_posterior(loglik: npt.ArrayLike, prior: Prior) -> BeliefBatch:
