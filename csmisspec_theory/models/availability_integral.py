@@ -132,10 +132,7 @@ def _log_integrand(
         b = np.exp(np.minimum(log_b, _EXP_CLIP))  # (L, J); b t ≤ 40 e^700 stays finite
         factors = q[None, :, None] + p[None, :, None] * np.exp(-b[:, :, None] * t[:, None, :])
     safe = log_q.sum() > -600.0
-    if safe:
-        log_f = np.log(np.prod(factors, axis=1))
-    else:
-        log_f = np.log(factors).sum(axis=1)
+    log_f = np.log(np.prod(factors, axis=1)) if safe else np.log(factors).sum(axis=1)
     out: FloatArray = u - t + log_f
     return out
 
