@@ -91,8 +91,11 @@ def cvar(returns: npt.ArrayLike, probs: npt.ArrayLike, alpha: float) -> FloatArr
     r_sorted = np.take_along_axis(r, order, axis=0)  # (K, N)
     p_sorted = p[:, order]  # (Q, K, N)
     before = np.cumsum(p_sorted, axis=1) - p_sorted
-    take = np.minimum(p_sorted, np.maximum(0.0, a - before))
-    out: FloatArray = np.einsum("qkn,kn->qn", take, r_sorted) / a
+    # the tail's weights, normalised before they multiply the returns: take ≤ α, so take / α
+    # is exact to rounding for every α in (0, 1], subnormal α included (take · r / α is not:
+    # α = 5e-324 gave 1.0 for a return of 0.79)
+    weights = np.minimum(p_sorted, np.maximum(0.0, a - before)) / a
+    out: FloatArray = np.einsum("qkn,kn->qn", weights, r_sorted)
     return out
 
 

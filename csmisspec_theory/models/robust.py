@@ -311,6 +311,21 @@ def robust_posterior(loglik: npt.ArrayLike, prior: Prior) -> BeliefBatch:
     return BeliefBatch(readonly(normalise_log_likelihoods(ll, prior.weights)), prior.thetas)
 
 
+def _robot_posterior(loglik: FloatArray, prior: Prior, beta: float) -> BeliefBatch:
+    """:func:`robust_posterior`, and the prior itself at ``β = 0``.
+
+    At ``β = 0`` every ``P(c | θ, C)`` is free of ``θ``, so any mixture likelihood is constant
+    in ``θ`` and the posterior is the prior exactly; returning it (after the impossibility
+    check) gives :class:`~csmisspec_theory.models.robots.BoltzmannRobot`'s bits, which
+    returns the prior at ``β = 0`` too, instead of a renormalised copy ``1e-16`` away.
+    """
+    beliefs = robust_posterior(loglik, prior)
+    if beta != 0.0:
+        return beliefs
+    probs = np.broadcast_to(prior.weights, beliefs.probs.shape).copy()
+    return BeliefBatch(readonly(probs), prior.thetas)
+
+
 @dataclass(frozen=True, eq=False)
 class CandidateSetsRobot:
     r"""A robot with an explicit distribution over the human's choice set (SPEC §6.4).
@@ -369,7 +384,7 @@ class CandidateSetsRobot:
                 f"the candidate sets cover {np.asarray(self.sets).shape[1]} master elements, "
                 f"values has {u.shape[1]}"
             )
-        return robust_posterior(self.log_likelihoods(u, chosen), prior)
+        return _robot_posterior(self.log_likelihoods(u, chosen), prior, self.beta)
 
 
 @dataclass(frozen=True, eq=False)
@@ -413,7 +428,7 @@ class AvailabilityRobot:
     ) -> BeliefBatch:
         """The robust posteriors of the cases."""
         u = _values_for(values, prior)
-        return robust_posterior(self.log_likelihoods(u, members, chosen), prior)
+        return _robot_posterior(self.log_likelihoods(u, members, chosen), prior, self.beta)
 
 
 @dataclass(frozen=True, eq=False)
@@ -466,4 +481,4 @@ class MarginalAvailabilityRobot:
     ) -> BeliefBatch:
         """The robust posteriors of the cases."""
         u = _values_for(values, prior)
-        return robust_posterior(self.log_likelihoods(u, members, chosen), prior)
+        return _robot_posterior(self.log_likelihoods(u, members, chosen), prior, self.beta)
