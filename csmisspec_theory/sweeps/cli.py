@@ -3,7 +3,9 @@
 Registered on the main group by ``csmisspec_theory.cli``. Both use the package's one handler of
 user mistakes (:func:`~csmisspec_theory.reproduction.scripts.click_user_errors`): a bad config
 field, a folder holding another sweep, an unreachable scheduler or a
-missing extra prints one line ``Error: …`` and exits with status 1; no traceback.
+missing extra, a folder in use by another client or one that cannot be written prints one line
+``Error: …`` and exits with status 1; no traceback. ``sweep`` names each damaged task file it
+recomputes on standard error (unless ``--progress none``) and counts them in its last line.
 """
 
 from __future__ import annotations
@@ -61,9 +63,11 @@ def sweep(
         report_every=report_every,
     )
     state = "complete" if run.complete else f"{run.remaining} tasks left (rerun to resume)"
+    redone = min(len(run.damaged), run.computed)  # the damaged tasks run first
+    repaired = f" ({redone} of them redoing damaged files)" if run.damaged else ""
     click.echo(
-        f"{run.folder}: {run.computed} tasks computed ({run.rows} rows), {run.skipped} already "
-        f"done, of {run.total}; {state}"
+        f"{run.folder}: {run.computed} tasks computed{repaired} ({run.rows} rows), "
+        f"{run.skipped} already done, of {run.total}; {state}"
     )
 
 

@@ -25,10 +25,10 @@ from csmisspec_theory.reproduction.formats import csv_table, markdown_table
 from csmisspec_theory.reproduction.setup import pair_masks
 from csmisspec_theory.reproduction.statistics import summary_stats
 from csmisspec_theory.sweeps.config import FACTORS
-from csmisspec_theory.sweeps.storage import DATA, MANIFEST, read_manifest
+from csmisspec_theory.sweeps.storage import DATA, MANIFEST, check_task, read_manifest
 from csmisspec_theory.validation import as_path, check_flag, check_size
 
-__all__ = ["SweepReport", "load_results", "result_masks", "sweep_report"]
+__all__ = ["MAX_MASK_BYTES", "SweepReport", "load_results", "result_masks", "sweep_report"]
 
 BoolArray = npt.NDArray[np.bool_]
 CLASS_NAMES = [str(c) for c in PAPER_CLASSES]
@@ -36,30 +36,58 @@ STATS = ["n", "mean", "std", "median", "q1", "q3", "min", "max"]
 MEASURES = ("entropy_change", "regret", "detection")
 _MAX_PANELS = 8
 
+MAX_MASK_BYTES = 2**30
+"""The most memory :func:`result_masks` allocates for its two ``(P, n)`` boolean masks (1 GiB,
+refused up front beyond: a sweep's rows over a paper world's master set need ``2 · P · n``
+bytes, e.g. 10⁵ rows × n = 9 are 1.7 MiB)."""
+
 
 def load_results(folder: str | Path) -> Any:
     """A sweep's rows as a pandas DataFrame, in a fixed order (factors, then ``tuple_id``).
 
+    Every task file is verified against its integrity record first (size and SHA-256, see
+    :mod:`~csmisspec_theory.sweeps.storage`) and must have the first file's schema, so a
+    damaged file, or a Parquet file of another table under a task's name, is refused by name;
+    its rows are never mixed in.
+
     Raises:
-        InvalidArgumentError: When ``folder`` holds no sweep, or no finished task yet.
+        InvalidArgumentError: When ``folder`` holds no sweep, or no finished task yet, or a
+            task file that is damaged, unrecorded, unreadable or of another schema (rerun the
+            sweep to recompute it).
         MissingExtraError: When pandas or pyarrow is not installed.
     """
     require("pandas", "sweep", "sweep reports")
     require("pyarrow", "sweep", "sweep reports")
-    ds = importlib.import_module("pyarrow.dataset")
     pa = importlib.import_module("pyarrow")
+    pq = importlib.import_module("pyarrow.parquet")
     root = as_path(folder, "folder")
     if read_manifest(root) is None:
         raise InvalidArgumentError(f"{str(root)!r} holds no sweep ({MANIFEST} is missing)")
-    files = sorted(str(p) for p in (root / DATA).glob("part-*.parquet"))
+    files = sorted((root / DATA).glob("part-*.parquet"))
     if not files:
         raise InvalidArgumentError(f"{str(root)!r} holds no finished task yet")
-    try:
-        frame = ds.dataset(files, format="parquet").to_table().to_pandas()
-    except (pa.ArrowException, OSError) as exc:
-        raise InvalidArgumentError(
-            f"{str(root)!r}: a task file is not a sweep's Parquet file ({exc})"
-        ) from None
+    rerun = "rerun the sweep (csmisspec sweep CONFIG) to recompute it"
+    tables: list[Any] = []
+    for path in files:
+        name = f"{DATA}/{path.name}"
+        reason = check_task(root, path.name[5:-8])
+        if reason is not None:
+            raise InvalidArgumentError(
+                f"{str(root)!r}: task file {name} is damaged: {reason}; {rerun}"
+            )
+        try:
+            table = pq.read_table(path)
+        except (pa.ArrowException, OSError) as exc:
+            raise InvalidArgumentError(
+                f"{str(root)!r}: task file {name} is not a sweep's Parquet file ({exc}); {rerun}"
+            ) from None
+        if tables and not table.schema.equals(tables[0].schema):
+            raise InvalidArgumentError(
+                f"{str(root)!r}: task file {name} has another schema than "
+                f"{DATA}/{files[0].name} (columns {table.column_names[:4]}…); {rerun}"
+            )
+        tables.append(table)
+    frame = pa.concat_tables(tables).to_pandas()
     order = [*FACTORS, "tuple_id"]
     missing = [c for c in [*order, *MEASURES] if c not in frame.columns]
     if missing:
@@ -78,7 +106,8 @@ def result_masks(rows: Any, n: int) -> tuple[BoolArray, BoolArray]:
         n: The size of the world's master set.
 
     Raises:
-        InvalidArgumentError: When a column is missing or an index is not in ``0 … n − 1``.
+        InvalidArgumentError: When a column is missing, an index is not in ``0 … n − 1``, or
+            the masks would need more than :data:`MAX_MASK_BYTES` (checked before allocating).
 
     Examples:
         >>> r, h = result_masks({"robot": ["0 2"], "human": ["1 2"]}, 3)
@@ -90,6 +119,13 @@ def result_masks(rows: Any, n: int) -> tuple[BoolArray, BoolArray]:
     if len(robot) != len(human):
         raise InvalidArgumentError(
             f"rows hold {len(robot)} robot sets and {len(human)} human sets; give one of each a row"
+        )
+    need = 2 * len(robot) * size  # two boolean masks (P, n), one byte an entry
+    if need > MAX_MASK_BYTES:
+        raise InvalidArgumentError(
+            f"result_masks: {len(robot):,} rows × n = {size:,} need ~{need / 2**30:,.1f} GiB of "
+            f"masks; the limit is {MAX_MASK_BYTES / 2**30:.0f} GiB (MAX_MASK_BYTES): give fewer "
+            "rows at a time, or n = the world's master-set size"
         )
     return pair_masks(list(zip(robot, human, strict=True)), size)
 

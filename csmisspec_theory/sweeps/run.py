@@ -14,9 +14,16 @@ distinct within a task; two tasks of a cell are independent draws and may share 
 
 **Storage.** ``FOLDER/sweep.json`` holds the config's identity and hash; ``FOLDER/data/`` holds
 one Parquet file per task, ``part-<task key>.parquet``, written by the client to a temporary file
-and moved into place with ``os.replace`` (atomic), so a file that exists is complete. A rerun
-lists the files and submits only the missing tasks, and as each task has one file a row is never
-duplicated. The workers only compute and return arrays: they need no access to the folder.
+and moved into place with ``os.replace`` (atomic); ``FOLDER/records/<task key>.json`` records
+what the file must be (rows, columns, size, SHA-256), written before the move. A rerun verifies
+every file against its record, recomputes the damaged ones (truncated, emptied, corrupted,
+replaced, unrecorded: each named with its reason) and the missing ones, and as each task has one
+file a row is never duplicated. The workers only compute and return arrays: they need no access
+to the folder.
+
+**One client a folder.** A run holds the folder's lock (``FOLDER/.sweep.lock``, ``flock``) from
+before the manifest is read to its end; a second client on the same folder is refused at once
+with an error naming the holder. The lock dies with its process (even ``kill -9``).
 
 **Failures.** A worker that dies mid-task loses the task; the scheduler reruns it on another
 worker (dask's ``distributed.scheduler.allowed-failures``), so it costs a retry, not data. A
@@ -42,8 +49,11 @@ import numpy.typing as npt
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, require
 from csmisspec_theory.sweeps.config import SweepConfig
 from csmisspec_theory.sweeps.storage import (
-    done_tasks,
+    DATA,
+    check_folder,
+    lock_folder,
     prepare_folder,
+    scan_tasks,
     write_task,
 )
 from csmisspec_theory.sweeps.tasks import TaskSpec, compute_task, plan_tasks
@@ -110,12 +120,16 @@ class SweepRun:
     Attributes:
         folder: The results folder.
         total: Tasks in the sweep.
-        skipped: Tasks already done before this call (their files existed).
-        computed: Tasks computed and written by this call.
+        skipped: Tasks already done before this call (their files exist and match their
+            records).
+        computed: Tasks computed and written by this call (the damaged ones first).
         remaining: Tasks still missing after this call (non-zero after a ``max_tasks`` stop).
         rows: Rows written by this call.
         seconds: Wall time of the computation (after the folder is checked and a local
             cluster, if one is started, is up).
+        damaged: The tasks whose files failed verification when this call started, as
+            ``(key, reason)`` pairs in plan order: they were recomputed (unless ``max_tasks``
+            stopped the call first; then they count in ``remaining``).
     """
 
     folder: Path
@@ -125,11 +139,26 @@ class SweepRun:
     remaining: int
     rows: int
     seconds: float
+    damaged: tuple[tuple[str, str], ...] = ()
 
     @property
     def complete(self) -> bool:
         """Whether every task of the sweep has its file."""
         return self.remaining == 0
+
+
+_SHOWN = 5
+
+
+def damage_lines(damaged: tuple[tuple[str, str], ...]) -> list[str]:
+    """Lines naming the damaged task files and why (the first few, then a count)."""
+    if not damaged:
+        return []
+    lines = [f"sweep: {len(damaged)} task file(s) failed verification and are recomputed:"]
+    lines += [f"  {DATA}/part-{key}.parquet: {why}" for key, why in damaged[:_SHOWN]]
+    if len(damaged) > _SHOWN:
+        lines.append(f"  … and {len(damaged) - _SHOWN} more")
+    return lines
 
 
 def _in_process(todo: list[TaskSpec]) -> Generator[tuple[TaskSpec, Columns], None, None]:
@@ -206,8 +235,10 @@ def run_sweep(
         What was skipped, computed and is left.
 
     Raises:
-        InvalidArgumentError: For a folder holding another sweep, bad options, or a lava file
-            that cannot be read (nothing is written).
+        InvalidArgumentError: For a folder holding another sweep, or in use by another client
+            (its lock is held), bad options, or a lava file that cannot be read (nothing is
+            written); or a folder that cannot be written (read-only, full, over the file-size
+            limit: the message names the folder).
         InvalidTypeError: For a ``config`` that is not a :class:`SweepConfig`, a ``stream``
             without ``write``, or a ``client`` that is not a ``distributed.Client``.
         MissingExtraError: When pyarrow, or distributed for a cluster run, is not installed.
@@ -257,6 +288,8 @@ def run_sweep(
         remote = None
         if client is not None or scheduler is not None:
             remote = stack.enter_context(_client(client, scheduler, workers))
+        check_folder(config)  # refuses a folder untouched
+        stack.enter_context(lock_folder(config.folder))
         folder = prepare_folder(config, tasks)
         return _run(config, tasks, folder, stack, remote, workers, max_tasks,
                     progress, stream, report_every)  # fmt: skip
@@ -279,13 +312,17 @@ def _run(
     ``stack`` owns the client and the stream of results: leaving it cancels what is in flight,
     then closes a cluster this call started.
     """
-    done = done_tasks(folder)
-    known = {t.key for t in tasks}
-    skipped = len(done & known)
-    todo = [t for t in tasks if t.key not in done]
+    done, damaged = scan_tasks(folder, tasks)
+    skipped = len(done)
+    todo = [t for t in tasks if t.key in damaged]  # repairs first
+    todo += [t for t in tasks if t.key not in done and t.key not in damaged]
     if max_tasks is not None:
         todo = todo[:max_tasks]
     out = stream if stream is not None else sys.stderr
+    found = tuple((t.key, damaged[t.key]) for t in tasks if t.key in damaged)
+    if progress != "none":
+        for line in damage_lines(found):
+            print(line, file=out, flush=True)
     computed = rows = 0
     if remote is not None and todo:
         results = _on_client(remote, todo)
@@ -304,8 +341,8 @@ def _run(
     finally:
         reporter.close()
     seconds = time.perf_counter() - t0
-    remaining = len(known - done_tasks(folder))
-    return SweepRun(folder, len(tasks), skipped, computed, remaining, rows, seconds)
+    remaining = len(tasks) - skipped - computed
+    return SweepRun(folder, len(tasks), skipped, computed, remaining, rows, seconds, found)
 
 
 class _client:  # noqa: N801 - a context manager used like a function
