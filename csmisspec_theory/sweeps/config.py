@@ -45,6 +45,7 @@ from csmisspec_theory.worlds.gridworld.prior import MAX_PRIOR_POINTS
 __all__ = [
     "ARMS",
     "FACTORS",
+    "MAX_SWEEP_K",
     "MAX_TASKS",
     "PLANNED_FACTORS",
     "SweepConfig",
@@ -107,9 +108,25 @@ def _arm(value: Any, where: str) -> str:
     return str(value)
 
 
+MAX_SWEEP_K = 20_000
+"""The largest prior size K a sweep accepts: a world's set-up (its master set, one optimal plan
+per θ) costs about 0.2–0.7 ms per θ on a paper world (2 cores), paid once per world and K in
+every worker process, and holds no progress bar; larger K is refused up front."""
+
+_MS_PER_THETA = 0.2
+
+
 def _k(value: Any, where: str) -> int:
     _int(value, where, minimum=3)
-    return check_size(value, where, low=3, limit=MAX_PRIOR_POINTS)
+    k = check_size(value, where, low=3, limit=MAX_PRIOR_POINTS)
+    if k > MAX_SWEEP_K:
+        seconds = k * _MS_PER_THETA / 1000
+        raise InvalidArgumentError(
+            f"{where} = {k:,}: a world's set-up with K = {k:,} needs ~{seconds:,.0f} s or more "
+            f"in every worker (one plan per θ, ~{_MS_PER_THETA} ms each); the limit is "
+            f"K = {MAX_SWEEP_K:,} (MAX_SWEEP_K)"
+        )
+    return k
 
 
 def _seed(value: Any, where: str) -> int:
@@ -326,7 +343,9 @@ def parse_config(data: Mapping[str, Any], *, base: Path = Path(".")) -> SweepCon
         The validated configuration.
 
     Raises:
-        InvalidArgumentError: For an unknown table, key or factor, or a bad value.
+        InvalidArgumentError: For an empty document (no factor, no key: an error rather than
+            the whole default sweep), an unknown table, key or factor, a bad value, or a lava
+            world that is not a file.
         InvalidTypeError: For a value of the wrong type.
 
     Examples:
@@ -363,22 +382,37 @@ def parse_config(data: Mapping[str, Any], *, base: Path = Path(".")) -> SweepCon
             raise InvalidArgumentError(
                 f"sweep: unknown key {key!r}; known keys: {' '.join(_SWEEP_KEYS)}"
             )
+    if not grid and not sweep:
+        raise InvalidArgumentError(
+            "the config is empty (no [grid] factor, no [sweep] key); name the sweep's factors "
+            "under [grid], e.g. world = [0] (an empty file does not run the default sweep)"
+        )
     kwargs: dict[str, Any] = {FACTORS[k].attribute: v for k, v in grid.items()}
     kwargs.update(sweep)
-    return SweepConfig(**kwargs, base=base)
+    config = SweepConfig(**kwargs, base=base)
+    for i, w in enumerate(config.worlds):
+        if isinstance(w, str) and not config.world_path(w).is_file():
+            raise InvalidArgumentError(
+                f"grid.world[{i}]: cannot read lava file {str(config.world_path(w))!r}: "
+                "no such file (paths are relative to the config's folder)"
+            )
+    return config
 
 
 def load_config(path: str | Path) -> SweepConfig:
     """Read a sweep's TOML file; relative paths in it are relative to the file's folder.
 
+    A UTF-8 byte-order mark at the start is accepted (as in lava files); an empty file is an
+    error (see :func:`parse_config`); so is a value nested deeper than the parser can follow.
+
     Raises:
-        InvalidArgumentError: For an unreadable or malformed file or a bad field (the message
-            starts with the file's name).
+        InvalidArgumentError: For an unreadable, empty or malformed file or a bad field (the
+            message starts with the file's name).
         InvalidTypeError: For a field of the wrong type (likewise).
     """
     p = as_path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")
     except OSError as exc:
         raise InvalidArgumentError(f"cannot read {str(p)!r}: {exc.strerror or exc}") from None
     except UnicodeDecodeError:
@@ -387,6 +421,11 @@ def load_config(path: str | Path) -> SweepConfig:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise InvalidArgumentError(f"{p}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise InvalidArgumentError(
+            f"{p}: not a sweep config: arrays nested too deeply to parse (a factor is a flat "
+            "list of values)"
+        ) from None
     try:
         return parse_config(data, base=p.parent)
     except CsMisspecError as exc:
