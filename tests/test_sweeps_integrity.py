@@ -176,7 +176,8 @@ def test_every_part_damaged_at_once_is_every_part_recomputed(
         DAMAGE[kind][0](p)
     result = CliRunner().invoke(sweep, [str(_toml(finished)), "--workers", "0"])
     assert result.exit_code == 0, result.output
-    assert "4 tasks computed (4 of them redoing damaged files)" in result.output
+    line = "4 tasks computed (12 rows; 4 of them redoing damaged files), 0 already done"
+    assert line in result.output
     same_rows(load_results(finished), reference)
 
 

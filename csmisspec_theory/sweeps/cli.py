@@ -64,9 +64,9 @@ def sweep(
     )
     state = "complete" if run.complete else f"{run.remaining} tasks left (rerun to resume)"
     redone = min(len(run.damaged), run.computed)  # the damaged tasks run first
-    repaired = f" ({redone} of them redoing damaged files)" if run.damaged else ""
+    repaired = f"; {redone} of them redoing damaged files" if run.damaged else ""
     click.echo(
-        f"{run.folder}: {run.computed} tasks computed{repaired} ({run.rows} rows), "
+        f"{run.folder}: {run.computed} tasks computed ({run.rows} rows{repaired}), "
         f"{run.skipped} already done, of {run.total}; {state}"
     )
 
