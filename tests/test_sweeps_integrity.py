@@ -226,6 +226,45 @@ def test_killed_between_record_and_rename_is_recomputed(finished: Path, referenc
     same_rows(load_results(finished), reference)
 
 
+def _make_legacy(out: Path) -> None:
+    """Turn a finished folder into one written before records existed."""
+    shutil.rmtree(out / "records")
+    manifest = json.loads((out / "sweep.json").read_text())
+    del manifest["integrity"]
+    (out / "sweep.json").write_text(json.dumps(manifest))
+
+
+def test_a_folder_from_before_records_is_verified_by_content_and_adopted(
+    finished: Path, reference: Any
+) -> None:
+    _make_legacy(finished)
+    with pytest.raises(InvalidArgumentError, match="by a version before records: run the sweep"):
+        load_results(finished)
+    parts = sorted((finished / "data").glob("part-*.parquet"))
+    _truncate(parts[2])  # a legacy file that is not a table is recomputed, not adopted
+    stream = io.StringIO()
+    run = run_sweep(small(finished), workers=0, progress="lines", stream=stream)
+    assert (run.skipped, run.computed, [k for k, _ in run.damaged]) == (3, 1, [parts[2].name[5:-8]])
+    assert "sweep: 3 task file(s) of an older version without records verified" in stream.getvalue()
+    same_rows(load_results(finished), reference)
+    assert json.loads((finished / "sweep.json").read_text())["integrity"] == 1
+    # From now on the folder is strict: an unrecorded file is damaged, not adopted.
+    _no_record(parts[0])
+    again = run_sweep(small(finished), workers=0, progress="none")
+    assert [k for k, _ in again.damaged] == [parts[0].name[5:-8]]
+
+
+def test_a_legacy_file_of_another_task_is_not_adopted(finished: Path, reference: Any) -> None:
+    _make_legacy(finished)
+    parts = sorted((finished / "data").glob("part-*.parquet"))
+    shutil.copyfile(parts[0], parts[1])
+    run = run_sweep(small(finished), workers=0, progress="none")
+    assert run.damaged == (
+        (parts[1].name[5:-8], "an unrecorded file whose rows are not the task's"),
+    )
+    same_rows(load_results(finished), reference)
+
+
 # --------------------------------------------------------------------------------------------
 # one client a folder
 

@@ -52,7 +52,9 @@ from csmisspec_theory.sweeps.storage import (
     DATA,
     check_folder,
     lock_folder,
+    mark_recorded,
     prepare_folder,
+    read_manifest,
     scan_tasks,
     write_task,
 )
@@ -312,7 +314,11 @@ def _run(
     ``stack`` owns the client and the stream of results: leaving it cancels what is in flight,
     then closes a cluster this call started.
     """
-    done, damaged = scan_tasks(folder, tasks)
+    manifest = read_manifest(folder)
+    legacy = manifest is not None and manifest.get("integrity") != 1  # before records existed
+    done, damaged, adopted = scan_tasks(folder, tasks, adopt=legacy)
+    if legacy:
+        mark_recorded(folder)
     skipped = len(done)
     todo = [t for t in tasks if t.key in damaged]  # repairs first
     todo += [t for t in tasks if t.key not in done and t.key not in damaged]
@@ -321,6 +327,9 @@ def _run(
     out = stream if stream is not None else sys.stderr
     found = tuple((t.key, damaged[t.key]) for t in tasks if t.key in damaged)
     if progress != "none":
+        if adopted:
+            print(f"sweep: {len(adopted)} task file(s) of an older version without records "
+                  "verified by their rows and recorded", file=out, flush=True)  # fmt: skip
         for line in damage_lines(found):
             print(line, file=out, flush=True)
     computed = rows = 0

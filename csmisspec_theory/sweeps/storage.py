@@ -44,6 +44,7 @@ __all__ = [
     "check_task",
     "done_tasks",
     "lock_folder",
+    "mark_recorded",
     "prepare_folder",
     "read_manifest",
     "scan_tasks",
@@ -130,7 +131,10 @@ def check_task(folder: str | Path, key: str, rows: int | None = None) -> str | N
     try:
         record = json.loads(rec.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        return "no record of its write (not written by this sweep)"
+        return (
+            "no record of its write (not written by this sweep, or by a version before "
+            "records: run the sweep once to verify and record its files)"
+        )
     except (OSError, ValueError):
         return "its record is unreadable"
     if not (isinstance(record, dict) and record.get("task") == key
@@ -147,25 +151,73 @@ def check_task(folder: str | Path, key: str, rows: int | None = None) -> str | N
     return None
 
 
-def scan_tasks(folder: Path, tasks: Iterable[TaskSpec]) -> tuple[set[str], dict[str, str]]:
+def scan_tasks(
+    folder: Path, tasks: Iterable[TaskSpec], *, adopt: bool = False
+) -> tuple[set[str], dict[str, str], list[str]]:
     """Verify every task file of ``tasks`` present in ``folder`` against its record.
 
+    Args:
+        folder: The results folder.
+        tasks: The sweep's tasks.
+        adopt: Whether a file *without* a record is checked by its content instead (a folder
+            written before records existed): readable, the task's row count, its key in every
+            row, its ``tuple_id`` range and the factor columns; one that passes gets a record.
+
     Returns:
-        The keys of the tasks done (file as recorded, with the task's row count), and the
-        damaged ones: key → why (a file exists but is not the one written).
+        The keys of the tasks done (file as recorded, with the task's row count); the damaged
+        ones, key → why (a file exists but is not the one written); the keys adopted.
     """
     done: set[str] = set()
     damaged: dict[str, str] = {}
+    adopted: list[str] = []
     present = set(_part_keys(folder))
     for spec in tasks:
         if spec.key not in present:
             continue
         reason = check_task(folder, spec.key, spec.count)
+        if adopt and reason is not None and not _record_file(folder, spec.key).exists():
+            reason = _adopt(folder, spec)
+            if reason is None:
+                adopted.append(spec.key)
         if reason is None:
             done.add(spec.key)
         else:
             damaged[spec.key] = reason
-    return done, damaged
+    return done, damaged, adopted
+
+
+def _adopt(folder: Path, spec: TaskSpec) -> str | None:
+    """Check an unrecorded (older) task file by its content; record it if sound, else why not."""
+    pa = importlib.import_module("pyarrow")
+    pq = importlib.import_module("pyarrow.parquet")
+    part = _task_file(folder, spec.key)
+    try:
+        table = pq.read_table(part)
+    except (pa.ArrowException, OSError):
+        return "an unrecorded file that is not a readable Parquet table"
+    names = set(table.column_names)
+    if not {"task", "tuple_id", *FACTORS} <= names:
+        return "an unrecorded file without a task's columns"
+    ids = np.asarray(table.column("tuple_id").to_numpy(zero_copy_only=False))
+    expected = np.arange(spec.start, spec.start + spec.count)
+    if (table.num_rows != spec.count or set(table.column("task").to_pylist()) != {spec.key}
+            or not np.array_equal(ids, expected)):  # fmt: skip
+        return "an unrecorded file whose rows are not the task's"
+    _write_record(folder, spec.key, part, table)
+    return None
+
+
+def mark_recorded(folder: Path) -> None:
+    """Note in the manifest that every task file of ``folder`` has a record (from now on)."""
+    manifest = read_manifest(folder)
+    if manifest is None or manifest.get("integrity") == 1:
+        return
+    manifest["integrity"] = 1
+    text = json.dumps(manifest, indent=2, allow_nan=False) + "\n"
+    try:
+        _write_atomic(folder / MANIFEST, lambda p: p.write_text(text, encoding="utf-8"))
+    except OSError as exc:
+        raise write_error(folder, exc) from None
 
 
 def done_tasks(folder: Path) -> set[str]:
@@ -322,6 +374,7 @@ def prepare_folder(config: SweepConfig, tasks: list[TaskSpec]) -> Path:
                 "tasks": len(tasks),
                 "rows": config.cells * config.tuples,
                 "version": __version__,
+                "integrity": 1,
             }
             text = json.dumps(record, indent=2, allow_nan=False) + "\n"
             _write_atomic(folder / MANIFEST, lambda p: p.write_text(text, encoding="utf-8"))
@@ -331,6 +384,21 @@ def prepare_folder(config: SweepConfig, tasks: list[TaskSpec]) -> Path:
     except OSError as exc:
         raise write_error(folder, exc) from None
     return folder
+
+
+def _write_record(folder: Path, key: str, path: Path, table: Any) -> None:
+    """Write (atomically) the record of task ``key``'s file, whose bytes are at ``path``."""
+    size, digest = _hash_file(path)
+    record = {
+        "task": key,
+        "file": _task_file(folder, key).name,
+        "rows": int(table.num_rows),
+        "columns": list(table.column_names),
+        "bytes": size,
+        "sha256": digest,
+    }
+    text = json.dumps(record, indent=1) + "\n"
+    _write_atomic(_record_file(folder, key), lambda p: p.write_text(text, encoding="utf-8"))
 
 
 def write_task(folder: Path, spec: TaskSpec, cols: Columns) -> int:
@@ -351,18 +419,7 @@ def write_task(folder: Path, spec: TaskSpec, cols: Columns) -> int:
     tmp = part.with_name(f".{part.name}.{uuid.uuid4().hex}.tmp")
     try:
         pq.write_table(table, tmp)
-        size, digest = _hash_file(tmp)
-        record = {
-            "task": spec.key,
-            "file": part.name,
-            "rows": int(table.num_rows),
-            "columns": list(table.column_names),
-            "bytes": size,
-            "sha256": digest,
-        }
-        text = json.dumps(record, indent=1) + "\n"
-        _write_atomic(_record_file(folder, spec.key),
-                      lambda p: p.write_text(text, encoding="utf-8"))  # fmt: skip
+        _write_record(folder, spec.key, tmp, table)
         os.replace(tmp, part)
     except OSError as exc:
         raise write_error(folder, exc) from None
