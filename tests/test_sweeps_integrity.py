@@ -330,7 +330,9 @@ def test_over_the_file_size_limit_names_the_folder(tmp_path: Path) -> None:
     done = subprocess.run([sys.executable, "-c", code, str(out)], capture_output=True,
                           text=True, timeout=120)  # fmt: skip
     assert done.returncode == 0, done.stderr
-    assert done.stderr.startswith(f"cannot write the sweep's results into {str(out)!r}: ")
+    assert done.stderr.startswith(
+        f"cannot write the sweep's results into {str(out)!r}: File too large (a file would "
+    )
     assert "ulimit -f" in done.stderr
     assert ".tmp" not in done.stderr
     assert not list(out.rglob("*.tmp"))

@@ -86,7 +86,8 @@ def _part_keys(folder: Path) -> list[str]:
 
 def write_error(folder: Path, exc: OSError) -> InvalidArgumentError:
     """The package's error for a failed write into the sweep ``folder`` (named, not a temp file)."""
-    reason = exc.strerror or str(exc)
+    # The system's words for the errno (pyarrow's own message may name its temporary file).
+    reason = os.strerror(exc.errno) if exc.errno else (exc.strerror or str(exc))
     hint = ""
     if exc.errno == errno.EFBIG:
         hint = (
