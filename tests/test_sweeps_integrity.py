@@ -278,6 +278,20 @@ def test_a_second_client_on_a_folder_is_refused_naming_the_holder(tmp_path: Path
     assert run_sweep(small(out), workers=0, progress="none").complete  # the lock is free again
 
 
+def test_a_file_system_without_locks_runs_unlocked(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, reference: Any
+) -> None:
+    fcntl = pytest.importorskip("fcntl")
+
+    def no_locks(fd: int, op: int) -> None:
+        raise OSError(37, "No locks available")
+
+    monkeypatch.setattr(fcntl, "flock", no_locks)
+    out = tmp_path / "out"
+    assert run_sweep(small(out), workers=0, progress="none").complete
+    same_rows(load_results(out), reference)
+
+
 def test_the_lock_of_a_killed_client_is_released(tmp_path: Path, reference: Any) -> None:
     """Another process holds the folder: refused; once it is killed (-9), the run goes on."""
     out = tmp_path / "out"

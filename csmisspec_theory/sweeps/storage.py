@@ -17,6 +17,7 @@ import contextlib
 import errno
 import hashlib
 import importlib
+import importlib.util
 import json
 import os
 import shutil
@@ -310,21 +311,28 @@ def lock_folder(folder: Path) -> Iterator[Path]:
 
     One client at a time writes into a folder: a second one is refused at once, naming the
     process that holds the lock. The lock is the operating system's, so a client that dies
-    (even by ``kill -9``) releases it; the file stays behind, harmless.
+    (even by ``kill -9``) releases it; the file stays behind, harmless. Without ``fcntl``
+    (not a POSIX system), or on a file system that refuses locks, the run goes on unlocked:
+    do not start two clients on one folder there.
 
     Raises:
         InvalidArgumentError: When another client holds the lock, or the folder cannot be
             created or written.
     """
-    import fcntl
-
     root = as_path(folder, "folder")
+    posix = importlib.util.find_spec("fcntl") is not None
     try:
         root.mkdir(parents=True, exist_ok=True)
-        fd = os.open(root / LOCK, os.O_RDWR | os.O_CREAT, 0o644)
+        fd = os.open(root / LOCK, os.O_RDWR | os.O_CREAT, 0o644) if posix else -1
     except OSError as exc:
         raise write_error(root, exc) from None
+    if not posix:
+        yield root
+        return
+    import fcntl
+
     try:
+        locked = True
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
@@ -333,9 +341,12 @@ def lock_folder(folder: Path) -> Iterator[Path]:
                 f"output {str(root)!r} is in use by another sweep client ({holder}); wait for "
                 "it to finish or stop it, then rerun (one client writes a folder at a time)"
             ) from None
+        except OSError:  # a file system without locks (ENOLCK, EOPNOTSUPP): run unlocked
+            locked = False
         with contextlib.suppress(OSError):  # the holder's name is informative only
-            os.ftruncate(fd, 0)
-            os.pwrite(fd, f"pid {os.getpid()} on {socket.gethostname()}\n".encode(), 0)
+            if locked:
+                os.ftruncate(fd, 0)
+                os.pwrite(fd, f"pid {os.getpid()} on {socket.gethostname()}\n".encode(), 0)
         yield root
     finally:
         os.close(fd)  # releases the lock
