@@ -204,3 +204,25 @@ def test_trajectory_is_a_frozen_value() -> None:
         traj.features[0] = 3.0
     with pytest.raises(InvalidArgumentError, match="one entry per move"):
         TabularTrajectory((0, 1), (), [1.0], False)
+
+
+def test_a_tabular_world_sets_up_and_runs_through_the_pipeline() -> None:
+    from csmisspec_theory.feedback.demonstration import evaluate_paper_setting
+    from csmisspec_theory.worlds.setup import pair_masks, setup_world
+
+    world = tabular_from_gridworld(cs.paper_gridworlds()[1])
+    grid = setup_world(
+        "g", cs.paper_gridworlds()[1], cs.circle_prior(24), cs.default_theta_star(24)
+    )
+    tab = setup_world("t", world, cs.circle_prior(24), cs.default_theta_star(24))
+    np.testing.assert_array_equal(tab.problem.values, grid.problem.values)
+    n = len(tab.master)
+    robot, human = pair_masks([(tuple(range(n)), (0, 1))], n)
+    a = evaluate_paper_setting(tab.problem, robot, human, 1.0)
+    b = evaluate_paper_setting(grid.problem, robot, human, 1.0)
+    np.testing.assert_array_equal(a.regret, b.regret)
+    np.testing.assert_array_equal(a.entropy_change, b.entropy_change)
+    with pytest.raises(InvalidArgumentError, match="dimension 3"):
+        setup_world("t", world, Prior([[1.0]]), [1.0])
+    with pytest.raises(InvalidTypeError, match="Gridworld or a TabularWorld"):
+        setup_world("t", object(), cs.circle_prior(8), [1.0, 1.0, 1.0])  # type: ignore[arg-type]

@@ -22,11 +22,11 @@ import numpy.typing as npt
 from csmisspec_theory.core.choices import PAPER_CLASSES
 from csmisspec_theory.errors import InvalidArgumentError, require
 from csmisspec_theory.reproduction.formats import csv_table, markdown_table
-from csmisspec_theory.reproduction.setup import pair_masks
 from csmisspec_theory.reproduction.statistics import summary_stats
 from csmisspec_theory.sweeps.config import FACTORS
 from csmisspec_theory.sweeps.storage import DATA, MANIFEST, read_manifest
 from csmisspec_theory.validation import as_path, check_flag, check_size
+from csmisspec_theory.worlds.setup import pair_masks
 
 __all__ = ["SweepReport", "load_results", "result_masks", "sweep_report"]
 

@@ -2,7 +2,7 @@
 
 A *task* is one chunk of one cell: ``count`` tuples of the cell's class, drawn and evaluated in
 one batched call (:func:`compute_task`: one :func:`~csmisspec_theory.core.sampling.sample_tuples`
-and one :func:`~csmisspec_theory.reproduction.setup.evaluate_setup`, so every tuple goes
+and one :func:`~csmisspec_theory.feedback.demonstration.evaluate_paper_setting`, so every tuple goes
 through :func:`~csmisspec_theory.core.pipeline.evaluate`). A task's generator is a
 ``numpy.random.SeedSequence`` keyed by the factors that decide its draw (see
 :mod:`~csmisspec_theory.sweeps.run`).
@@ -162,13 +162,13 @@ _SETUPS: dict[tuple[Any, ...], Any] = {}
 
 def _setup(spec: TaskSpec) -> Any:
     """The task's world setup (master set and problem), cached per process."""
-    from csmisspec_theory.reproduction.setup import setup_world
     from csmisspec_theory.worlds.gridworld import (
         Gridworld,
         circle_prior,
         paper_gridworlds,
         theta_star_at,
     )
+    from csmisspec_theory.worlds.setup import setup_world
 
     key = (spec.paper_world, spec.lava, spec.k)
     if key not in _SETUPS:
@@ -187,10 +187,10 @@ def compute_task(spec: TaskSpec) -> Columns:
     One batched call of each kernel: the sampler draws ``spec.count`` distinct tuples of class
     ``spec.cls`` from the task's own generator (the same tuples for every ``β_R`` and ``β_H``),
     and the pipeline evaluates them all at once with a Boltzmann robot of ``β_R``: for the
-    optimal human (``β_H = inf``) :func:`~csmisspec_theory.reproduction.setup.evaluate_setup`,
-    the paper's setting; for a Boltzmann human
-    :func:`~csmisspec_theory.models.expectation.expected_evaluation`, whose measures are exact
-    expectations over the human's choice given ``c ∈ C_R``.
+    optimal human (``β_H = inf``)
+    :func:`~csmisspec_theory.feedback.demonstration.evaluate_paper_setting`, the paper's setting;
+    for a Boltzmann human :func:`~csmisspec_theory.models.expectation.expected_evaluation`,
+    whose measures are exact expectations over the human's choice given ``c ∈ C_R``.
 
     Returns:
         Columns of equal length ``spec.count``: the factors, ``tuple_id`` (cell-wide), the sizes,
@@ -202,7 +202,7 @@ def compute_task(spec: TaskSpec) -> Columns:
     Raises:
         ImpossibleRequestError: When the world's master set cannot supply the tuples.
     """
-    from csmisspec_theory.reproduction.setup import pair_masks
+    from csmisspec_theory.worlds.setup import pair_masks
 
     check_instance(spec, TaskSpec, "spec")
     setup = _setup(spec)
@@ -251,11 +251,13 @@ def _measures(setup: Any, robot: BoolArray, human: BoolArray, spec: TaskSpec) ->
     the world planner's on it, so every arm's regret has the same reference.
     """
     from csmisspec_theory.core.masks import classify_masks
-    from csmisspec_theory.reproduction.setup import evaluate_setup
+    from csmisspec_theory.feedback.demonstration import evaluate_paper_setting
 
     optimal = math.isinf(spec.beta_h)
     if optimal:  # the paper's setting, which classifies the tuples on the way
-        paper: Any = evaluate_setup(setup, robot, human, spec.beta, keep_probs=False)
+        paper: Any = evaluate_paper_setting(
+            setup.problem, robot, human, spec.beta, keep_probs=False
+        )
         classification = paper.classification
     else:
         paper = _evaluate(setup, robot, human, spec, "paper")
