@@ -14,7 +14,7 @@ illegal pick-up leaves it where it is).
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -52,6 +52,8 @@ class TabularWorld:
         feature_names: ``d`` names of the features (default ``f0``, ``f1``, …).
         action_names: ``A`` names of the actions (default ``a0``, ``a1``, …).
         name: A label for tables and reprs.
+        state_labels: ``S`` hashable labels of the states (an adapter's own state, e.g.
+            MiniGrid's ``(x, y, direction)``); default ``0 … S−1``.
 
     Attributes:
         move_features: ``φ(s, a)`` ``(S, A, d)``, read-only (``φ(T(s, a))`` for state features).
@@ -79,6 +81,7 @@ class TabularWorld:
     feature_names: tuple[str, ...] = ()
     action_names: tuple[str, ...] = ()
     name: str = "tabular"
+    state_labels: tuple[Hashable, ...] = ()
     move_features: FloatArray = field(init=False)
     canonical: IntArray = field(init=False)
 
@@ -120,6 +123,12 @@ class TabularWorld:
             self, "action_names", _names(self.action_names, n_actions, "a", "action")
         )
         object.__setattr__(self, "name", str(self.name))
+        labels = tuple(self.state_labels) or tuple(range(n_states))
+        if len(labels) != n_states:
+            raise InvalidArgumentError(
+                f"state_labels must have {n_states} entries, got {len(labels)}"
+            )
+        object.__setattr__(self, "state_labels", labels)
         object.__setattr__(self, "canonical", _frozen(_canonical(nxt, moves)))
 
     @property
@@ -145,7 +154,8 @@ class TabularWorld:
     def with_horizon(self, horizon: int) -> TabularWorld:
         """The same MDP with another horizon (a new world)."""
         return TabularWorld(self.next_state, self.features, self.terminal, self.start, horizon,
-                            self.feature_names, self.action_names, self.name)  # fmt: skip
+                            self.feature_names, self.action_names, self.name,
+                            self.state_labels)  # fmt: skip
 
     def __repr__(self) -> str:
         return (
