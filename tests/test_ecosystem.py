@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -172,3 +173,34 @@ def test_gym_env_refuses_bad_arguments() -> None:
     env.reset()
     with pytest.raises(InvalidArgumentError, match=r"0\.\.7"):
         env.step(np.int64(8))
+
+
+def test_a_sweep_runs_over_minigrid_and_gymnasium_worlds(tmp_path: Path) -> None:
+    pytest.importorskip("minigrid", reason="the gym extra (minigrid) is not installed")
+    pytest.importorskip("dask", reason="the sweep extra is not installed")
+    import shutil
+
+    from csmisspec_theory.sweeps import load_config, load_results, run_sweep
+    from csmisspec_theory.sweeps.config import parse_config
+    from csmisspec_theory.sweeps.tasks import plan_tasks
+
+    example = Path(__file__).resolve().parent.parent / "docs/examples/sweep_minigrid.toml"
+    path = tmp_path / "sweep.toml"
+    shutil.copy(example, path)
+    run_sweep(load_config(path), workers=0, progress="none")
+    rows = load_results(tmp_path / "sweep-minigrid")
+    assert set(rows["world"]) == {
+        "minigrid:LavaGapS7", "minigrid:LavaCrossingS9N3", "gymnasium:CliffWalking-v1"
+    }  # fmt: skip
+    assert len(rows) == 3 * 5 * 2 * 2 * 4
+    assert (rows["class"].value_counts() == 48).all()
+    bad = parse_config({"grid": {"world": ["gymnasium:NoSuchEnv-v0"]}, "sweep": {"tuples": 2}})
+    with pytest.raises(InvalidArgumentError, match="cannot make"):
+        plan_tasks(bad)
+
+
+def test_world_names_take_a_layout_seed() -> None:
+    pytest.importorskip("minigrid", reason="the gym extra (minigrid) is not installed")
+    assert ecosystem_world("minigrid:LavaGapS7@3") is ecosystem_world("minigrid:LavaGapS7", seed=3)
+    with pytest.raises(InvalidArgumentError, match="@SEED"):
+        ecosystem_world("minigrid:LavaGapS7@x")

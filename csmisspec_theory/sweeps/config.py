@@ -39,6 +39,7 @@ from typing import Any
 from csmisspec_theory.core.choices import PAPER_CLASSES
 from csmisspec_theory.errors import CsMisspecError, InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.validation import as_path, check_beta, check_instance, check_size
+from csmisspec_theory.worlds.ecosystem.names import is_ecosystem_name
 from csmisspec_theory.worlds.gridworld import PAPER_SEEDS
 from csmisspec_theory.worlds.gridworld.prior import MAX_PRIOR_POINTS
 
@@ -53,7 +54,9 @@ __all__ = [
 ]
 
 World = int | str
-"""A world factor's value: a paper world index (``0`` … ``3``) or a lava file's path."""
+"""A world factor's value: a paper world index (``0`` … ``3``), a lava file's path, or an
+ecosystem world's name (``minigrid:LavaGapS7``, ``gymnasium:CliffWalking-v1``, optionally with
+``@SEED`` for the environment's layout seed: :mod:`csmisspec_theory.worlds.ecosystem.names`)."""
 
 _MAX_TUPLES_PER_TASK = 1_000_000
 
@@ -78,9 +81,10 @@ def _world(value: Any, where: str) -> World:
         raise InvalidArgumentError(
             f"{where} must be a paper world index 0 to {len(PAPER_SEEDS) - 1}, got {value}"
         )
-    if isinstance(value, str):
+    if isinstance(value, str) and not is_ecosystem_name(value):
         as_path(value.strip(), where)  # non-empty, no NUL
-    return value
+    world: World = value
+    return world
 
 
 def _class(value: Any, where: str) -> str:
@@ -139,7 +143,7 @@ FACTORS: dict[str, Factor] = {
     f.name: f
     for f in (
         Factor("world", "worlds", _world, (0, 1, 2, 3),
-               "paper world indices 0–3, or lava files (horizon 35)"),
+               "paper world indices 0–3, lava files (horizon 35), or ecosystem worlds"),
         Factor("class", "classes", _class, tuple(str(c) for c in PAPER_CLASSES),
                "misspecification classes A1 A2 A3 B2 B3"),
         Factor("beta", "betas", _beta, (1.0,),
@@ -274,7 +278,7 @@ class SweepConfig:
         }
         lava = {}
         for w in self.worlds:
-            if isinstance(w, str):
+            if isinstance(w, str) and not is_ecosystem_name(w):
                 path = self.world_path(w)
                 try:
                     lava[w] = hashlib.sha256(path.read_bytes()).hexdigest()

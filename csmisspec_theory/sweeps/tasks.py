@@ -25,6 +25,7 @@ from csmisspec_theory.core.sampling import sample_tuples
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.sweeps.config import ARMS, SweepConfig, World
 from csmisspec_theory.validation import TIE_TOL, as_int, check_beta, check_instance, check_size
+from csmisspec_theory.worlds.ecosystem.names import is_ecosystem_name
 from csmisspec_theory.worlds.gridworld import PAPER_SEEDS
 from csmisspec_theory.worlds.gridworld.prior import MAX_PRIOR_POINTS
 
@@ -44,6 +45,7 @@ class TaskSpec:
         world: The world's label in the results (``"world 0"`` or the lava file as configured).
         paper_world: The paper world's index, or ``None`` for a lava world.
         lava: A lava world's grid ``(H, W)`` as nested tuples, or ``None``.
+        ecosystem: An ecosystem world's name (``minigrid:LavaGapS7``), or ``None``.
         cls: The class code.
         beta: The rationality ``β_R`` the robot's inference assumes.
         beta_h: The human's ``β_H`` (``inf``: the optimal human).
@@ -68,16 +70,22 @@ class TaskSpec:
     chunk: int
     start: int
     count: int
+    ecosystem: str | None = None
 
     def __post_init__(self) -> None:
         for name in ("key", "world"):
             if not isinstance(getattr(self, name), str):
                 raise InvalidTypeError(f"TaskSpec.{name} must be a string")
-        if (self.paper_world is None) == (self.lava is None):
-            raise InvalidArgumentError("TaskSpec needs exactly one of paper_world and lava")
+        given = [x is not None for x in (self.paper_world, self.lava, self.ecosystem)]
+        if sum(given) != 1:
+            raise InvalidArgumentError("TaskSpec needs exactly one of paper_world, lava, ecosystem")
+        if self.ecosystem is not None and not is_ecosystem_name(self.ecosystem):
+            raise InvalidArgumentError(
+                f"TaskSpec.ecosystem is not a world name: {self.ecosystem!r}"
+            )
         if self.paper_world is not None:
             check_size(self.paper_world, "TaskSpec.paper_world", low=0, limit=len(PAPER_SEEDS) - 1)
-        elif not isinstance(self.lava, tuple):
+        elif self.ecosystem is None and not isinstance(self.lava, tuple):
             raise InvalidTypeError("TaskSpec.lava must be a grid as nested tuples")
         if self.cls not in [str(c) for c in PAPER_CLASSES]:
             raise InvalidArgumentError(f"TaskSpec.cls must be a paper class, got {self.cls!r}")
@@ -93,11 +101,12 @@ class TaskSpec:
 
     def entropy(self) -> list[int]:
         """The task's ``SeedSequence`` entropy: a digest of its draw's factors and chunk."""
-        world = (
-            f"paper:{self.paper_world}"
-            if self.paper_world is not None
-            else "lava:" + hashlib.sha256(repr(self.lava).encode()).hexdigest()
-        )
+        if self.ecosystem is not None:
+            world = f"ecosystem:{self.ecosystem}"
+        elif self.paper_world is not None:
+            world = f"paper:{self.paper_world}"
+        else:
+            world = "lava:" + hashlib.sha256(repr(self.lava).encode()).hexdigest()
         text = f"world={world}|class={self.cls}|k={self.k}|seed={self.seed}|chunk={self.chunk}"
         digest = hashlib.sha256(text.encode()).digest()
         return [int.from_bytes(digest[i : i + 4], "little") for i in range(0, 32, 4)]
@@ -118,7 +127,11 @@ def plan_tasks(config: SweepConfig) -> list[TaskSpec]:
     check_instance(config, SweepConfig, "config")
     lava: dict[str, tuple[tuple[float, ...], ...]] = {}
     for w in config.worlds:
-        if isinstance(w, str):
+        if is_ecosystem_name(w):  # made now, so a missing extra or a bad id fails before running
+            from csmisspec_theory.worlds.ecosystem import ecosystem_world
+
+            ecosystem_world(str(w))
+        elif isinstance(w, str):
             try:
                 grid = load_lava(config.world_path(w))
             except OSError as exc:
@@ -143,6 +156,7 @@ def plan_tasks(config: SweepConfig) -> list[TaskSpec]:
                     world=_world_label(w),
                     paper_world=w if isinstance(w, int) else None,
                     lava=lava.get(w) if isinstance(w, str) else None,
+                    ecosystem=str(w) if is_ecosystem_name(w) else None,
                     cls=cls,
                     beta=beta,
                     beta_h=beta_h,
@@ -170,9 +184,14 @@ def _setup(spec: TaskSpec) -> Any:
     )
     from csmisspec_theory.worlds.setup import setup_world
 
-    key = (spec.paper_world, spec.lava, spec.k)
+    key = (spec.paper_world, spec.lava, spec.ecosystem, spec.k)
     if key not in _SETUPS:
-        if spec.paper_world is not None:
+        world: Any
+        if spec.ecosystem is not None:
+            from csmisspec_theory.worlds.ecosystem import ecosystem_world
+
+            world = ecosystem_world(spec.ecosystem)
+        elif spec.paper_world is not None:
             world = paper_gridworlds()[spec.paper_world]
         else:
             world = Gridworld(np.array(spec.lava, dtype=np.float64), horizon=35)

@@ -8,6 +8,9 @@ The names a sweep's ``world`` factor and the experiments accept:
 * ``minigrid:NAME``: ``gymnasium.make("MiniGrid-NAME-v0")`` read by
   :func:`~csmisspec_theory.worlds.ecosystem.minigrid.from_minigrid`, e.g.
   ``minigrid:LavaGapS7``.
+
+Either may end in ``@SEED`` (``minigrid:LavaGapS7@3``): the seed of the environment's reset,
+which draws MiniGrid's layout and Taxi's start (default 0).
 """
 
 from __future__ import annotations
@@ -59,8 +62,10 @@ def ecosystem_world(name: str, *, seed: int = 0, horizon: int | None = None) -> 
     """The tabular world called ``name`` (cached: the same object for the same arguments).
 
     Args:
-        name: ``gymnasium:ID`` or ``minigrid:NAME`` (see the module's docstring).
-        seed: Seeds the environment's reset (start state, MiniGrid layout).
+        name: ``gymnasium:ID`` or ``minigrid:NAME``, optionally ending in ``@SEED`` (see the
+            module's docstring).
+        seed: Seeds the environment's reset (start state, MiniGrid layout); a name's
+            ``@SEED`` takes precedence.
         horizon: Most moves of an episode; ``None``: the adapter's default.
 
     Raises:
@@ -74,6 +79,11 @@ def ecosystem_world(name: str, *, seed: int = 0, horizon: int | None = None) -> 
         raise InvalidArgumentError(
             f"world name must start with 'gymnasium:' or 'minigrid:', got {name!r}"
         )
+    base, at, tail = name.partition("@")
+    if at:
+        if not tail.isdigit():
+            raise InvalidArgumentError(f"a world name's @SEED must be a whole number, got {name!r}")
+        name, seed = base, int(tail)
     key = (name, as_int(seed, "seed"), None if horizon is None else as_int(horizon, "horizon"))
     if key in _WORLDS:
         return _WORLDS[key]
