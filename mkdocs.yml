@@ -128,6 +128,7 @@ nav:
       - Model a noisy or biased human: how-to/noisy-humans.md
       - Make my learner robust: how-to/robust-learner.md
       - Run a sweep on a cluster: how-to/sweeps.md
+      - Use your own gymnasium environment: how-to/gymnasium-env.md
   - Explanation:
       - explanation/index.md
       - RRiC inference: explanation/rric.md
@@ -144,6 +145,7 @@ nav:
           - World state: explanation/feedback-world-state.md
       - Noisy and biased humans: explanation/humans.md
       - Choice-set-robust inference: explanation/robust-inference.md
+      - The ecosystem's worlds: explanation/ecosystem-worlds.md
       - Architecture: explanation/architecture.md
   - Reference:
       - reference/index.md
@@ -157,6 +159,7 @@ nav:
       - Errors: reference/errors.md
       - Validation: reference/validation.md
       - Gridworld: reference/gridworld.md
+      - Tabular worlds and the ecosystem: reference/worlds.md
       - Sampling tuples: reference/sampling.md
       - Experiments and figures: reference/experiment.md
       - Reproduction: reference/reproduce.md

@@ -204,3 +204,21 @@ def test_world_names_take_a_layout_seed() -> None:
     assert ecosystem_world("minigrid:LavaGapS7@3") is ecosystem_world("minigrid:LavaGapS7", seed=3)
     with pytest.raises(InvalidArgumentError, match="@SEED"):
         ecosystem_world("minigrid:LavaGapS7@x")
+
+
+def test_the_how_to_example_runs_and_prints_what_the_page_shows(tmp_path: Path) -> None:
+    import os
+    import re
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parent.parent
+    example = root / "docs/examples/gym/own_gymnasium_env.py"
+    done = subprocess.run([sys.executable, str(example)], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=300, check=False,
+                          env=dict(os.environ, PYTHONWARNINGS="error"))  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    page = (root / "docs/how-to/gymnasium-env.md").read_text(encoding="utf-8")
+    shown = re.search(r"<!-- output of own_gymnasium_env.py -->\n```text\n(.*?)```", page, re.S)
+    assert shown is not None
+    assert done.stdout.splitlines() == shown.group(1).splitlines()

@@ -6,14 +6,12 @@ terminated), …]``. :func:`from_toy_text` reads that table into a
 :class:`~csmisspec_theory.worlds.tabular.TabularWorld` with a documented feature map, three
 features in the order of the paper's prior ``(hazard, goal, alive)``:
 
-============  ===========================================  =====================  ==============
-environment   hazard                                       goal                   env reward θ
-============  ===========================================  =====================  ==============
-FrozenLake    the move enters a hole ``H``                 it enters the goal G   ``(0, 1, 0)``
-CliffWalking  the move falls off the cliff (reward −100)   it enters the goal     ``(−99, 0, −1)``
-Taxi          an illegal pick-up or drop-off (−10)         the passenger arrives  ``(−9, 21, −1)``
-other         the environment's own reward                 the move terminates    ``(1, 0, 0)``
-============  ===========================================  =====================  ==============
+| environment | hazard | goal | env reward θ |
+| --- | --- | --- | --- |
+| FrozenLake | the move enters a hole ``H`` | it enters the goal G | ``(0, 1, 0)`` |
+| CliffWalking | the move falls off the cliff (−100) | it enters the goal | ``(−99, 0, −1)`` |
+| Taxi | an illegal pick-up or drop-off (−10) | the passenger arrives | ``(−9, 21, −1)`` |
+| other | the environment's own reward | the move terminates | ``(1, 0, 0)`` |
 
 ``alive`` is 1 for every move. Features belong to the move (CliffWalking's cliff sends the agent
 back to the start, Taxi's illegal action leaves it in place), and the last column's θ gives back
