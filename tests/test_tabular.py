@@ -226,3 +226,20 @@ def test_a_tabular_world_sets_up_and_runs_through_the_pipeline() -> None:
         setup_world("t", world, Prior([[1.0]]), [1.0])
     with pytest.raises(InvalidTypeError, match="Gridworld or a TabularWorld"):
         setup_world("t", object(), cs.circle_prior(8), [1.0, 1.0, 1.0])  # type: ignore[arg-type]
+
+
+def test_a_sweep_task_names_exactly_one_world() -> None:
+    from csmisspec_theory.sweeps.tasks import TaskSpec
+
+    args = {"key": "0" * 16, "world": "w", "paper_world": None, "lava": None, "cls": "A1",
+            "beta": 1.0, "beta_h": float("inf"), "arm": "paper", "k": 8, "seed": 0, "chunk": 0,
+            "start": 0, "count": 1}  # fmt: skip
+    spec = TaskSpec(**{**args, "ecosystem": "minigrid:LavaGapS7"})  # type: ignore[arg-type]
+    other = TaskSpec(**{**args, "ecosystem": "minigrid:LavaGapS6"})  # type: ignore[arg-type]
+    assert spec.entropy() != other.entropy()  # the world enters the task's seed
+    with pytest.raises(InvalidArgumentError, match="exactly one"):
+        TaskSpec(**{**args, "paper_world": 0, "ecosystem": "minigrid:X"})  # type: ignore[arg-type]
+    with pytest.raises(InvalidArgumentError, match="exactly one"):
+        TaskSpec(**args)  # type: ignore[arg-type]
+    with pytest.raises(InvalidArgumentError, match="not a world name"):
+        TaskSpec(**{**args, "ecosystem": "atari:Pong"})  # type: ignore[arg-type]
