@@ -14,6 +14,7 @@ gymnasium = pytest.importorskip("gymnasium", reason="the gym extra (gymnasium) i
 import csmisspec_theory as cs  # noqa: E402
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError  # noqa: E402
 from csmisspec_theory.worlds.ecosystem import (  # noqa: E402
+    ECOSYSTEM_WORLDS,
     ecosystem_world,
     feature_map_for,
     from_toy_text,
@@ -222,3 +223,17 @@ def test_the_how_to_example_runs_and_prints_what_the_page_shows(tmp_path: Path) 
     shown = re.search(r"<!-- output of own_gymnasium_env.py -->\n```text\n(.*?)```", page, re.S)
     assert shown is not None
     assert done.stdout.splitlines() == shown.group(1).splitlines()
+
+
+@pytest.mark.parametrize("name", ECOSYSTEM_WORLDS)
+def test_every_named_world_builds_and_sets_up(name: str) -> None:
+    if name.startswith("minigrid:"):
+        pytest.importorskip("minigrid", reason="the gym extra (minigrid) is not installed")
+    from csmisspec_theory.worlds.setup import setup_world
+
+    world = ecosystem_world(name)
+    setup = setup_world(name, world, cs.circle_prior(24), cs.default_theta_star(24))
+    assert world.feature_names[2] == "alive"
+    assert len(setup.master) >= 2
+    # Every master trajectory is a complete episode of the world.
+    assert all(tabular_rollout(world, list(t.actions)) == t for t in setup.master)
