@@ -395,7 +395,7 @@ def parse_config(data: Mapping[str, Any], *, base: Path = Path(".")) -> SweepCon
     kwargs.update(sweep)
     config = SweepConfig(**kwargs, base=base)
     for i, w in enumerate(config.worlds):
-        if isinstance(w, str) and not config.world_path(w).is_file():
+        if isinstance(w, str) and not is_ecosystem_name(w) and not config.world_path(w).is_file():
             raise InvalidArgumentError(
                 f"grid.world[{i}]: cannot read lava file {str(config.world_path(w))!r}: "
                 "no such file (paths are relative to the config's folder)"
