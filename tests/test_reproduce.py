@@ -27,6 +27,7 @@ from csmisspec_theory.reproduction import (
     reproduce,
     setup_world,
 )
+from csmisspec_theory.reproduction.config import PAPER
 
 EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"
 TEXT_OUTPUTS = [
@@ -46,6 +47,8 @@ TEXT_OUTPUTS = [
     "table3_regret.md",
     "table4_regret.csv",
     "table4_regret.md",
+    "distance.csv",
+    "distance.md",
 ]
 
 
@@ -106,6 +109,65 @@ def test_exact_claims_hold_and_every_claim_is_decided(smoke_dir: Path) -> None:
         assert c["statistic"]
     md = (smoke_dir / "claims.md").read_text()
     assert all(f"| C{i} |" in md for i in range(1, 10))
+
+
+def test_summary_explains_itself_to_a_reader_alone(smoke_dir: Path) -> None:
+    """Issue 24: summary.md defines ΔH and regret, names both deviations, shows the distance."""
+    summary = (smoke_dir / "summary.md").read_text(encoding="utf-8")
+    assert "ΔH = H(B_H) − H(B_R)" in summary
+    assert "negative regret: the misspecified robot did better than the reference" in summary
+    assert summary.count("(../docs/reproduction/index.md#distance-to-the-paper)") == 3
+    assert "**Deviation: the signs.**" in summary
+    assert "**Deviation: the size.**" in summary
+    assert "## Distance to the paper" in summary
+    assert "RMS z =" in summary
+    claims_md = (smoke_dir / "claims.md").read_text(encoding="utf-8")
+    assert "\\u2212" not in claims_md
+    assert '"B3 − A3"' in claims_md
+    # C8 holds; its diagnostic (another sign convention, not the claim) is not a bold **no**
+    c8 = claims_md.split("## C8:")[1].split("\n## ")[0]
+    assert "*Holds:* yes" in c8
+    diagnostic = next(line for line in c8.splitlines() if line.startswith("*Diagnostic"))
+    assert "**no**" not in diagnostic
+    assert "would" in diagnostic
+
+
+def test_distance_rows_match_the_tables_and_the_paper(smoke_dir: Path) -> None:
+    """distance.csv recomputed from table2–4 and goal_bias CSVs and the paper's figures."""
+    with (smoke_dir / "distance.csv").open(newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    assert len(rows) == 8 + 8 + 12 + 2
+    for key in ("table2_entropy", "table3_regret", "table4_regret"):
+        with (smoke_dir / f"{key}.csv").open(newline="", encoding="utf-8") as f:
+            ours = {r["class"]: r for r in csv.DictReader(f)}
+        for row in (r for r in rows if r["table"] == key):
+            x = float(ours[row["row"]][f"{row['statistic']} (ours)"])
+            p = PAPER[key][row["row"]][row["statistic"]]
+            s = PAPER[key][row["row"]]["std"]
+            assert float(row["ours"]) == x
+            assert float(row["paper"]) == p
+            assert float(row["z"]) == pytest.approx((x - p) / s, rel=1e-12)
+            assert (row["signs_agree"] == "True") == (np.sign(x) == np.sign(p))
+    claims = json.loads((smoke_dir / "claims.json").read_text())
+    z = [float(r["z"]) for r in rows]
+    overall = claims["C1"]["paper"]["distance"]["all_tables"]
+    assert overall["rms_z"] == pytest.approx(float(np.sqrt(np.mean(np.square(z)))), rel=1e-12)
+    assert claims["C8"]["paper"]["reported"] == PAPER["goal_bias"]
+    goal = [r for r in rows if r["table"] == "goal_bias"]
+    assert float(goal[1]["z"]) == pytest.approx(
+        (claims["C8"]["value"]["regret"] - 0.666) / 0.6395, rel=1e-12
+    )
+
+
+def test_piped_progress_names_the_claims_step(tmp_path: Path) -> None:
+    lines: list[str] = []
+    reproduce(dataclasses.replace(ReproductionConfig.smoke(), figures=False), tmp_path,
+              progress=lines.append)  # fmt: skip
+    during = [line for line in lines if "tables and claims: deciding" in line]
+    assert [line.split("deciding ")[1].split(" ")[0] for line in during] == [
+        f"C{i}" for i in range(1, 10)
+    ]
+    assert lines[-1].startswith("[6/6] tables and claims done")
 
 
 def test_same_seed_same_bytes(tmp_path: Path, smoke_dir: Path) -> None:

@@ -160,9 +160,21 @@ def register_claim(cid: str) -> Callable[[ClaimFunction], ClaimFunction]:
     return add
 
 
-def decide_claims(inputs: ClaimInputs) -> list[Claim]:
-    """Decide every registered claim on one run, in registry order."""
-    return [func(inputs) for func in CLAIMS.values()]
+def decide_claims(
+    inputs: ClaimInputs, *, on_claim: Callable[[str], None] | None = None
+) -> list[Claim]:
+    """Decide every registered claim on one run, in registry order.
+
+    Args:
+        inputs: The run's inputs.
+        on_claim: Called with each claim's id before it is decided (progress display).
+    """
+    out = []
+    for cid, func in CLAIMS.items():
+        if on_claim is not None:
+            on_claim(cid)
+        out.append(func(inputs))
+    return out
 
 
 # --------------------------------------------------------------------------------------------

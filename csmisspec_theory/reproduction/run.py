@@ -39,19 +39,22 @@ from csmisspec_theory.core.choices import MisspecificationClass
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.core.sampling import IndexPair, sample_tuples
 from csmisspec_theory.errors import require
-from csmisspec_theory.reproduction.claims import Claim, ClaimInputs, decide_claims
+from csmisspec_theory.reproduction.claims import CLAIMS, Claim, ClaimInputs, decide_claims
 from csmisspec_theory.reproduction.config import ReproductionConfig, ReproductionResult
 from csmisspec_theory.reproduction.exact import ExactSummary, exact_enumeration
 from csmisspec_theory.reproduction.formats import csv_table
 from csmisspec_theory.reproduction.report import (
     claims_json,
     claims_markdown,
+    distance_csv,
+    distance_markdown,
     metadata,
     summary_markdown,
+    with_distance,
 )
 from csmisspec_theory.reproduction.runs import RandomizedRun, goal_bias_tuple, run_randomized
 from csmisspec_theory.reproduction.setup import WorldSetup, evaluate_setup, setup_world
-from csmisspec_theory.reproduction.tables import per_sample_rows, tables
+from csmisspec_theory.reproduction.tables import per_sample_rows, run_distance, tables
 from csmisspec_theory.worlds.gridworld.prior import circle_prior, theta_star_at
 
 __all__ = ["STAGES", "FigureData", "figure_data", "reproduce"]
@@ -147,9 +150,13 @@ class _LineProgress:
         return 0
 
     def update(self, task: int, *, advance: int, description: str) -> None:
+        elapsed = time.perf_counter() - self.start
+        if advance == 0:  # progress within the running stage: say what it is doing
+            if self.echo is not None:
+                self.echo(f"[{self.done}/{self.total}] {description} ({elapsed:.1f} s)")
+            return
         self.done += advance
         if self.echo is not None:
-            elapsed = time.perf_counter() - self.start
             self.echo(f"[{self.done}/{self.total}] {self.current} done ({elapsed:.1f} s)")
         self.current = description
 
@@ -261,9 +268,12 @@ def _runs(
 
 
 def _text_files(
-    config: ReproductionConfig, runs: _Runs, rng: np.random.Generator
+    config: ReproductionConfig,
+    runs: _Runs,
+    rng: np.random.Generator,
+    on_claim: Callable[[str], None] | None = None,
 ) -> tuple[dict[str, str], list[Claim]]:
-    """Every text output (name → text) and the decided claims."""
+    """Every text output (name → text) and the decided claims (``on_claim(id)`` before each)."""
     files: dict[str, str] = {}
     h, rows = per_sample_rows("paper", runs.paper)
     files["samples.csv"] = csv_table(h, rows)
@@ -271,11 +281,15 @@ def _text_files(
         h, rows = per_sample_rows("large", runs.large)
         files["samples_large.csv"] = csv_table(h, rows)
     inputs = ClaimInputs(config, runs.paper, runs.large, runs.goal, runs.exact, runs.c9_pairs, rng)
-    claims = decide_claims(inputs)
+    claims = decide_claims(inputs, on_claim=on_claim)
     files.update(tables(config, runs.paper, runs.large, runs.goal, runs.exact))
+    distance = run_distance(runs.paper, runs.goal)
+    claims = with_distance(claims, distance)
+    files["distance.csv"] = distance_csv(distance)
+    files["distance.md"] = distance_markdown(distance)
     files["claims.md"] = claims_markdown(claims)
     files["claims.json"] = claims_json(claims)
-    files["summary.md"] = summary_markdown(config, files, claims)
+    files["summary.md"] = summary_markdown(config, files, claims, distance)
     return files, claims
 
 
@@ -326,7 +340,13 @@ def reproduce(
             bar.update(task, advance=1, description=stages[min(following, len(stages) - 1)])
 
         runs = _runs(config, world_list, gworld, prior, theta_star, rng, step)
-        files, claims = _text_files(config, runs, rng)
+
+        def deciding(cid: str) -> None:  # the claims' bootstraps take most of a run
+            number = list(CLAIMS).index(cid) + 1
+            text = f"tables and claims: deciding {cid} ({number}/{len(CLAIMS)})"
+            bar.update(task, advance=0, description=text)
+
+        files, claims = _text_files(config, runs, rng, deciding)
         for name, text in files.items():
             (tmp / name).write_text(text, encoding="utf-8")
         step("tables and claims")

@@ -11,12 +11,13 @@ import numpy.typing as npt
 from csmisspec_theory.core.choices import PAPER_CLASSES
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.reproduction.config import PAPER, ReproductionConfig
+from csmisspec_theory.reproduction.distance import Distance, distance_to_paper
 from csmisspec_theory.reproduction.exact import ExactSummary
 from csmisspec_theory.reproduction.formats import csv_table, markdown_table
 from csmisspec_theory.reproduction.runs import RandomizedRun
 from csmisspec_theory.reproduction.statistics import summary_stats
 
-__all__ = ["CLASS_NAMES", "per_sample_rows", "tables"]
+__all__ = ["CLASS_NAMES", "per_sample_rows", "run_distance", "tables"]
 
 CLASS_NAMES = [str(c) for c in PAPER_CLASSES]
 
@@ -65,6 +66,24 @@ def _members_text(masks: npt.NDArray[np.bool_]) -> list[str]:
             text = cache[key] = " ".join(str(j) for j in np.flatnonzero(row).tolist())
         out.append(text)
     return out
+
+
+TABLE_MEASURES = {
+    "table2_entropy": "entropy_change",
+    "table3_regret": "regret",
+    "table4_regret": "regret",
+}
+"""The measure each of the paper's Tables 2–4 reports."""
+
+
+def run_distance(paper: RandomizedRun, goal: EvaluationBatch) -> Distance:
+    """The distance of the paper run's Tables 2–4 and the goal-bias row to the paper's."""
+    ours = {
+        key: {c: summary_stats(paper.pooled(attr, c)) for c in PAPER[key]}
+        for key, attr in TABLE_MEASURES.items()
+    }
+    goal_row = {"entropy_change": float(goal.entropy_change[0]), "regret": float(goal.regret[0])}
+    return distance_to_paper(ours, goal_row)
 
 
 def tables(

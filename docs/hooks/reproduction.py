@@ -177,6 +177,8 @@ def _nest(out: Path) -> None:
             # The claims table is shown once, from claims.md, in its own section.
             text = re.sub(r"^## Claims\b.*?(?=^## |\Z)", "", text, flags=re.MULTILINE | re.DOTALL)
         text = re.sub(r"^(#{1,5}) ", r"#\1 ", text, flags=re.MULTILINE)
+        # Links to this very page (written for results/summary.md) become anchors on it.
+        text = text.replace("](../docs/reproduction/index.md#", "](#")
         _write(out / f"_{name}", text)
 
 
