@@ -172,14 +172,15 @@ class Distance:
 
 
 def distance_to_paper(
-    ours: Mapping[str, Mapping[str, Mapping[str, float]]], goal: Mapping[str, float]
+    ours: Mapping[str, Mapping[str, Mapping[str, float]]], goal: Mapping[str, float] | None
 ) -> Distance:
     """Compare our Tables 2–4 and goal-bias row with the paper's (:data:`~.config.PAPER`).
 
     Args:
         ours: Table key → class → statistic → our value, for ``table2_entropy``,
             ``table3_regret`` and ``table4_regret`` (the statistics the paper reports).
-        goal: ``{"entropy_change": …, "regret": …}`` of our goal-bias tuple.
+        goal: ``{"entropy_change": …, "regret": …}`` of our goal-bias tuple, or ``None`` to
+            compare Tables 2–4 only.
 
     Returns:
         The :class:`Distance`, statistics in the paper's table order.
@@ -202,6 +203,8 @@ def distance_to_paper(
                 x = float(ours[table][cls][stat])
                 stats.append(StatisticDistance(table, cls, stat, x, float(p), scale))
     for quantity, (table, cls, stat) in GOAL_BIAS_SCALE.items():
+        if goal is None:
+            break
         scale = float(PAPER[table][cls][stat])
         p = float(PAPER["goal_bias"][quantity])
         stats.append(StatisticDistance("goal_bias", quantity, "value", float(goal[quantity]), p,

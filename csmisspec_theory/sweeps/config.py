@@ -116,6 +116,13 @@ def _seed(value: Any, where: str) -> int:
     return _int(value, where, minimum=0)
 
 
+def _setting(value: Any, where: str) -> str:
+    from csmisspec_theory.sweeps.sensitivity import parse_setting
+
+    parse_setting(value, where)
+    return str(value).strip()
+
+
 @dataclass(frozen=True)
 class Factor:
     """One factor of the grid.
@@ -151,6 +158,9 @@ FACTORS: dict[str, Factor] = {
                "the robot's inference and planner: " + " ".join(ARMS) + " (see ARMS)"),
         Factor("k", "ks", _k, (72,), "size K of the circle prior"),
         Factor("seed", "seeds", _seed, (0,), "replicate seeds"),
+        Factor("setting", "settings", _setting, ("paper",),
+               "the world generator and conventions (see sweeps.sensitivity): paper, or "
+               "'blobs=16;levels=binary' …"),
     )
 }  # fmt: skip
 """The factors a sweep's grid can vary, by their ``[grid]`` key, in column order."""
@@ -184,6 +194,8 @@ class SweepConfig:
         arms: The robot arms (:data:`ARMS`); ``paper`` is the paper's robot and planner.
         ks: Circle-prior sizes ``K``.
         seeds: Replicate seeds.
+        settings: World generator and convention settings
+            (:mod:`~csmisspec_theory.sweeps.sensitivity`); ``("paper",)`` by default.
         tuples: Tuples per cell (at least 1).
         tuples_per_task: Tuples per task (at least 1).
         output: The results folder (absolute, or relative to ``base``).
@@ -207,6 +219,7 @@ class SweepConfig:
     arms: tuple[str, ...] = FACTORS["arm"].default
     ks: tuple[int, ...] = FACTORS["k"].default
     seeds: tuple[int, ...] = FACTORS["seed"].default
+    settings: tuple[str, ...] = FACTORS["setting"].default
     tuples: int = 200
     tuples_per_task: int = 200
     output: str | Path = "sweep-results"
@@ -271,6 +284,8 @@ class SweepConfig:
         grid: dict[str, Any] = {
             name: [_json_value(v) for v in getattr(self, f.attribute)]
             for name, f in FACTORS.items()
+            # the paper setting alone leaves the fingerprint of earlier sweeps unchanged
+            if not (name == "setting" and self.settings == FACTORS["setting"].default)
         }
         lava = {}
         for w in self.worlds:

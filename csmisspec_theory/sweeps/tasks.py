@@ -53,6 +53,8 @@ class TaskSpec:
         chunk: The chunk's index within its cell.
         start: The cell-wide index of the chunk's first tuple.
         count: How many tuples the task draws and evaluates.
+        setting: The world generator and conventions
+            (:mod:`~csmisspec_theory.sweeps.sensitivity`); ``"paper"``: the defaults.
     """
 
     key: str
@@ -68,6 +70,7 @@ class TaskSpec:
     chunk: int
     start: int
     count: int
+    setting: str = "paper"
 
     def __post_init__(self) -> None:
         for name in ("key", "world"):
@@ -99,6 +102,8 @@ class TaskSpec:
             else "lava:" + hashlib.sha256(repr(self.lava).encode()).hexdigest()
         )
         text = f"world={world}|class={self.cls}|k={self.k}|seed={self.seed}|chunk={self.chunk}"
+        if self.setting != "paper":  # the paper setting keeps its earlier draws
+            text += f"|setting={self.setting}"
         digest = hashlib.sha256(text.encode()).digest()
         return [int.from_bytes(digest[i : i + 4], "little") for i in range(0, 32, 4)]
 
@@ -130,13 +135,19 @@ def plan_tasks(config: SweepConfig) -> list[TaskSpec]:
     tasks = []
     cells = itertools.product(  # the factors in FACTORS order
         config.worlds, config.classes, config.betas, config.betas_h, config.arms, config.ks,
-        config.seeds,
+        config.seeds, config.settings,
     )  # fmt: skip
-    for w, cls, beta, beta_h, arm, k, seed in cells:
+    for w, cls, beta, beta_h, arm, k, seed, setting in cells:
+        if setting != "paper" and not isinstance(w, int):
+            raise InvalidArgumentError(
+                f"grid.setting {setting!r} builds its own maps: use paper world indices in "
+                f"grid.world, not the lava file {w!r}"
+            )
         for chunk in range(config.tasks_per_cell):
             start = chunk * config.tuples_per_task
             count = min(config.tuples_per_task, config.tuples - start)
             ident = [_world_label(w), cls, beta.hex(), beta_h.hex(), arm, k, seed, chunk, count]
+            ident += [setting] if setting != "paper" else []  # earlier sweeps keep their keys
             tasks.append(
                 TaskSpec(
                     key=hashlib.sha256(json.dumps(ident).encode()).hexdigest()[:16],
@@ -152,6 +163,7 @@ def plan_tasks(config: SweepConfig) -> list[TaskSpec]:
                     chunk=chunk,
                     start=start,
                     count=count,
+                    setting=setting,
                 )
             )
     return tasks
@@ -170,7 +182,12 @@ def _setup(spec: TaskSpec) -> Any:
         theta_star_at,
     )
 
-    key = (spec.paper_world, spec.lava, spec.k)
+    key = (spec.paper_world, spec.lava, spec.k, spec.setting,
+           spec.seed if spec.setting != "paper" else None)  # fmt: skip
+    if key not in _SETUPS and spec.setting != "paper" and spec.paper_world is not None:
+        from csmisspec_theory.sweeps.sensitivity import setting_setup
+
+        _SETUPS[key] = setting_setup(spec.setting, spec.paper_world, spec.seed, spec.k, spec.world)
     if key not in _SETUPS:
         if spec.paper_world is not None:
             world = paper_gridworlds()[spec.paper_world]
@@ -224,6 +241,7 @@ def compute_task(spec: TaskSpec) -> Columns:
         "arm": np.full(n, spec.arm, dtype=object),
         "k": np.full(n, spec.k, dtype=np.int64),
         "seed": np.full(n, spec.seed, dtype=np.int64),
+        "setting": np.full(n, spec.setting, dtype=object),
         "tuple_id": np.arange(spec.start, spec.start + n, dtype=np.int64),
         "size_r": robot.sum(axis=1).astype(np.int64),
         "size_h": human.sum(axis=1).astype(np.int64),
