@@ -48,7 +48,9 @@ def main(argv: list[str] | None = None) -> int:
             run = run_sweep(config, workers=args.workers, progress="lines", report_every=30.0)
             print(f"{name}: {run.rows} rows in {run.seconds:.1f} s ({run.skipped} tasks reused)")
             frames.append(load_results(folder))
-        frame = pd.concat(frames, ignore_index=True)
+        # the baseline cell (K = 72, β = 1) is in both grids, with the same draws: keep it once
+        keys = ["world", "class", "beta", "beta_h", "arm", "k", "seed", "setting", "tuple_id"]
+        frame = pd.concat(frames, ignore_index=True).drop_duplicates(keys)
         optimal = frame[(frame["arm"] == "paper") & (frame["beta_h"] == float("inf"))]
         written = write_study(study_rows(optimal), out, figures=not args.no_figures)
     except (CsMisspecError, OSError) as exc:

@@ -116,7 +116,7 @@ def test_summary_explains_itself_to_a_reader_alone(smoke_dir: Path) -> None:
     summary = (smoke_dir / "summary.md").read_text(encoding="utf-8")
     assert "ΔH = H(B_H) − H(B_R)" in summary
     assert "negative regret: the misspecified robot did better than the reference" in summary
-    assert summary.count("(../docs/reproduction/index.md#distance-to-the-paper)") == 3
+    assert summary.count("(../docs/reproduction/index.md#the-sensitivity-study)") == 3
     assert "**Deviation: the signs.**" in summary
     assert "**Deviation: the size.**" in summary
     assert "## Distance to the paper" in summary

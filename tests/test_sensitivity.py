@@ -168,4 +168,72 @@ def test_the_smoke_study_runs_and_reports(tmp_path: Path, monkeypatch: pytest.Mo
     assert done.value.code == 0
     text = (out / "study.md").read_text(encoding="utf-8")
     assert "| baseline |" in text
-    assert text.count("\n") == 2 + 6  # header, rule, 3 settings × 2 K
+    assert "### Per setting (6 settings)" in text  # 3 settings × 2 K
+    assert "| C4 | 0 | 6 |" in text  # C4 as the paper states it holds nowhere, not even here
+
+
+def test_the_figures_quoted_on_the_reproduction_page_are_the_committed_study() -> None:
+    """Every number the page's sensitivity section quotes is computed here from study.csv."""
+    from csmisspec_theory.sweeps.sensitivity_report import read_study
+
+    rows = read_study(ROOT / "docs" / "reproduction" / "sensitivity" / "study.csv")
+    page = " ".join((ROOT / "docs" / "reproduction" / "index.md").read_text("utf-8").split())
+    base = next(r for r in rows if r["dimension"] == "baseline")
+    assert len(rows) == 42
+
+    def span(col: str, digits: int, sep: str = "–") -> str:
+        lo, hi = min(r[col] for r in rows), max(r[col] for r in rows)
+        return f"{lo:.{digits}f}{sep}{hi:.{digits}f}".replace("-", "−")
+
+    def minus(text: str) -> str:
+        return text.replace("-", "−")
+
+    at180 = next(r for r in rows if r["dimension"] == "theta" and r["value"] == "180")
+    best = min(rows, key=lambda r: r["rms_z table3_regret"])
+    assert best is at180
+    quoted = [
+        f"A1 regret std is {span('regret.A1.std', 2)} (baseline {base['regret.A1.std']:.2f})",
+        f"B2 regret std {span('regret.B2.std', 1)} against 0.64",
+        f"Table 3's RMS z is {span('rms_z table3_regret', 2)[:4]}–"
+        f"{max(r['rms_z table3_regret'] for r in rows):.1f}, Table 4's "
+        f"{span('rms_z table4_regret', 1)} (baseline {base['rms_z table3_regret']:.2f} and "
+        f"{base['rms_z table4_regret']:.2f})",
+        f"B3's maximum (of 24) is {span('regret.B3.max', 1)}",
+        f"B3's std {span('regret.B3.std', 1)}",
+        f"({100 * min(r['regret.A1 share nonzero'] for r in rows):.0f}–"
+        f"{100 * max(r['regret.A1 share nonzero'] for r in rows):.0f}% of A1 tuples",
+        f"median nonzero A1 regret is {min(r['regret.A1 median |nonzero|'] for r in rows):.2f}–"
+        f"{max(r['regret.A1 median |nonzero|'] for r in rows):.1f} (baseline "
+        f"{base['regret.A1 median |nonzero|']:.2f})",
+        minus(
+            f"A1 is negative ({min(r['entropy_change.A1.median'] for r in rows):.2f} … "
+            f"{max(r['entropy_change.A1.median'] for r in rows):.2f})"
+        ),
+        f"of A2 positive ({span('entropy_change.A2.median', 2, ' … ')})",
+        f"of B2 positive ({span('entropy_change.B2.median', 2, ' … ')})",
+        f"(RMS z {span('rms_z table2 opposite sign', 2)}; as measured "
+        f"{span('rms_z table2_entropy', 2)})",
+        f"(Table 3 RMS z {at180['rms_z table3_regret']:.2f}, against "
+        f"{base['rms_z table3_regret']:.2f} at the baseline)",
+        f"Table 4 stays at RMS z {at180['rms_z table4_regret']:.2f} (baseline "
+        f"{base['rms_z table4_regret']:.2f}), Table 2 at {at180['rms_z table2_entropy']:.2f} "
+        f"({base['rms_z table2_entropy']:.2f}), and C5 fails there",
+        f"below RMS z {math.floor(min(r['rms_z table4_regret'] for r in rows))},",
+        f"in {sum(abs(r['regret.A1 median |nonzero|'] - 8 * math.sqrt(2)) < 1e-9 for r in rows)} "
+        "of the 42 settings",
+    ]
+    for text in quoted:
+        assert " ".join(text.split()) in page, text
+    counts = {v: sum(bool(r[v]) for r in rows) for v in ("C4", "C5", "C6", "C4 opposite sign")}
+    assert "| 0 of 42 settings;" in page
+    assert counts["C4"] == 0
+    assert f"| {counts['C5']} of 42 (fails at" in page
+    assert f"| {counts['C6']} of 42 as point estimates" in page
+    assert (
+        f"only where A3's median happens to fall below 0 ({counts['C4 opposite sign']} of 42)"
+        in page
+    )
+    for c in ("A1", "A2", "B2"):
+        assert all(r[f"{c} median ΔH opposite to paper"] for r in rows)
+    assert not any(r["C5"] for r in rows if r is at180)
+    assert max(abs(r["entropy_change.A3.median"]) for r in rows) < 0.045

@@ -131,7 +131,7 @@ DEFINITIONS = (
 def _deviation_notes(distance: Distance) -> dict[str, str]:
     """One or two generated sentences per table on where ours departs from the paper's."""
     by = {(s.table, s.row, s.statistic): s for s in distance.statistics}
-    link = f"[Reproduction page]({REPRODUCTION_PAGE}#distance-to-the-paper)"
+    link = f"[Reproduction page]({REPRODUCTION_PAGE}#the-sensitivity-study)"
     notes: dict[str, str] = {}
     located = [s for s in distance.of_table("table2_entropy") if s.statistic != "std"]
     agree = sum(s.signs_agree for s in located)

@@ -350,7 +350,7 @@ def parse_config(data: Mapping[str, Any], *, base: Path = Path(".")) -> SweepCon
         >>> parse_config({"grid": {"colour": [1]}})
         Traceback (most recent call last):
         ...
-        csmisspec_theory.errors.InvalidArgumentError: grid: unknown factor 'colour'; known factors: world class beta beta_h arm k seed
+        csmisspec_theory.errors.InvalidArgumentError: grid: unknown factor 'colour'; known factors: world class beta beta_h arm k seed setting
     """  # noqa: E501
     check_instance(data, Mapping, "data (the parsed TOML)")
     unknown = sorted(set(data) - {"sweep", "grid"})

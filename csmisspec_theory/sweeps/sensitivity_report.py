@@ -35,7 +35,16 @@ from csmisspec_theory.reproduction.distance import distance_to_paper
 from csmisspec_theory.reproduction.formats import csv_table, markdown_table
 from csmisspec_theory.sweeps.sensitivity import Setting, parse_setting
 
-__all__ = ["HEADLINE", "dimension", "plot_study", "study_rows", "write_study"]
+__all__ = [
+    "HEADLINE",
+    "calibration",
+    "dimension",
+    "plot_study",
+    "read_study",
+    "robustness",
+    "study_rows",
+    "write_study",
+]
 
 CLASSES = ("A1", "A2", "A3", "B2", "B3")
 
@@ -141,6 +150,12 @@ def study_rows(frame: Any) -> list[dict[str, Any]]:
                     values = [r[s] for r in reps]
                     rec[f"{measure}.{c}.{s} lo"] = float(np.min(values))
                     rec[f"{measure}.{c}.{s} hi"] = float(np.max(values))
+        a1 = part.loc[part["class"] == "A1", "regret"].to_numpy(dtype=np.float64)
+        nonzero = a1[a1 != 0]
+        rec["regret.A1 share nonzero"] = float(nonzero.size / a1.size) if a1.size else math.nan
+        rec["regret.A1 median |nonzero|"] = (
+            float(np.median(np.abs(nonzero))) if nonzero.size else math.nan
+        )
         rec.update(_verdicts(pooled))
         tables = {
             key: {c: replicated[(measure, c)] for c in PAPER[key]}
@@ -226,30 +241,119 @@ def plot_study(records: Sequence[dict[str, Any]], out: Path) -> list[str]:
             ax.set_visible(False)
         fig.suptitle(f"{name} (dashed: the paper, {paper:g})", fontsize=9)
         fig.tight_layout()
-        file = f"fig_sensitivity_{n}.png"
+        file = f"sensitivity_{n}.png"
         fig.savefig(out / file, dpi=100, metadata={"Software": None})
         plt.close(fig)
         written.append(file)
     return written
 
 
-SUMMARY_COLUMNS = [
-    "dimension", "value", "maps", "entropy_change.A1.mean", "regret.A1.mean", "regret.A1.std",
-    "regret.B3.mean", "regret.B3.max", "rms_z table3_regret", "rms_z all",
-    "rms_z table2 opposite sign", "C4", "C4 opposite sign", "C5", "C6",
-]  # fmt: skip
-"""The columns of ``study.md`` (``study.csv`` has every column)."""
+SUMMARY_COLUMNS: dict[str, str] = {
+    "dimension": "parameter",
+    "value": "value",
+    "entropy_change.A1.mean": "A1 mean ΔH",
+    "regret.A1.mean": "A1 mean regret",
+    "regret.A1.std": "A1 regret std",
+    "regret.B2.std": "B2 regret std",
+    "regret.B3.max": "B3 max regret",
+    "regret.A1 share nonzero": "A1 share regret ≠ 0",
+    "regret.A1 median |nonzero|": "A1 median \\|regret ≠ 0\\|",
+    "rms_z table2_entropy": "RMS z T2",
+    "rms_z table2 opposite sign": "RMS z T2 (opposite sign)",
+    "rms_z table3_regret": "RMS z T3",
+    "rms_z table4_regret": "RMS z T4",
+    "C4": "C4",
+    "C4 opposite sign": "C4 (opposite sign)",
+    "C5": "C5",
+    "C6": "C6",
+}
+"""The columns of ``study.md`` with their headers (``study.csv`` has every column)."""
+
+
+def _cell(x: Any) -> Any:
+    """3 decimals for numbers, yes/no for verdicts (plain: a setting's verdict is data)."""
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, float) and math.isfinite(x):
+        return f"{x:.3f}"
+    return x
+
+
+VERDICTS = ("C4", "C4 opposite sign", "C5", "C6", "A1 median ΔH opposite to paper",
+            "A2 median ΔH opposite to paper", "A3 median ΔH opposite to paper",
+            "B2 median ΔH opposite to paper")  # fmt: skip
+"""The verdict columns whose share of settings :func:`robustness` reports."""
+
+
+def robustness(records: Sequence[dict[str, Any]]) -> list[list[Any]]:
+    """Per verdict: in how many of the settings it holds, and the share."""
+    n = len(records)
+    return [[v, sum(bool(r[v]) for r in records), n, sum(bool(r[v]) for r in records) / n]
+            for v in VERDICTS]  # fmt: skip
+
+
+FIT = "rms_z table3_regret"
+"""The calibration's fitted statistic: Table 3's RMS z (A1/A2 regret: mean, std, quartiles)."""
+
+HELD_OUT = ("rms_z table2_entropy", "rms_z table2 opposite sign", "rms_z table4_regret")
+"""The statistics held out of the calibration."""
+
+
+def calibration(records: Sequence[dict[str, Any]]) -> list[list[Any]]:
+    """The calibration's search: the baseline, then the 3 settings closest on :data:`FIT`.
+
+    Each row: dimension, value, the fitted RMS z and the held-out ones (:data:`HELD_OUT`).
+    """
+    base = [r for r in records if r["dimension"] == "baseline"]
+    best = sorted(records, key=lambda r: r[FIT])[:3]
+    return [[r["dimension"], r["value"], r[FIT], *[r[h] for h in HELD_OUT]]
+            for r in [*base, *best]]  # fmt: skip
+
+
+def read_study(path: Path) -> list[dict[str, Any]]:
+    """The records of a ``study.csv`` (numbers as floats, ``True``/``False`` as booleans).
+
+    The docs draw the study's figures from the committed ``study.csv`` with this and
+    :func:`plot_study`, so the figures are regenerated from the numbers, never committed.
+    """
+    import csv
+
+    def value(text: str) -> Any:
+        if text in ("True", "False"):
+            return text == "True"
+        try:
+            return float(text)
+        except ValueError:
+            return text
+
+    with path.open(newline="", encoding="utf-8") as handle:
+        return [{k: (v if k in ("setting", "value", "dimension") else value(v))
+                 for k, v in row.items()} for row in csv.DictReader(handle)]  # fmt: skip
 
 
 def write_study(records: Sequence[dict[str, Any]], out: Path, *, figures: bool = True) -> list[str]:
-    """Write ``study.csv``, ``study.md`` (and the figures) into ``out``; the names written."""
+    """Write ``study.csv``, ``study.md`` (and the figures) into ``out``; the names written.
+
+    ``study.md`` holds the per-setting table, the claims' robustness (:func:`robustness`) and
+    the calibration search (:func:`calibration`).
+    """
     out.mkdir(parents=True, exist_ok=True)
     headers = list(records[0])
     (out / "study.csv").write_text(
         csv_table(headers, [[r[h] for h in headers] for r in records]), encoding="utf-8"
     )
-    shown = [[r[h] for h in SUMMARY_COLUMNS] for r in records]
-    (out / "study.md").write_text(markdown_table(SUMMARY_COLUMNS, shown), encoding="utf-8")
+    shown = [[_cell(r[h]) for h in SUMMARY_COLUMNS] for r in records]
+    text = "\n".join([
+        f"### Per setting ({len(records)} settings)\n",
+        markdown_table(list(SUMMARY_COLUMNS.values()), shown),
+        "### Robustness: the share of settings in which each verdict holds\n",
+        markdown_table(["verdict", "holds in", "of", "share"],
+                       [[_cell(x) for x in row] for row in robustness(records)]),
+        f"### Calibration: fitted on {FIT}, held out {', '.join(HELD_OUT)}\n",
+        markdown_table(["parameter", "value", FIT, *HELD_OUT],
+                       [[_cell(x) for x in row] for row in calibration(records)]),
+    ])  # fmt: skip
+    (out / "study.md").write_text(text, encoding="utf-8")
     written = ["study.csv", "study.md"]
     if figures:
         written += plot_study(records, out)

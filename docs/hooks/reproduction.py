@@ -182,6 +182,50 @@ def _nest(out: Path) -> None:
         _write(out / f"_{name}", text)
 
 
+STUDY = ROOT / "docs" / "reproduction" / "sensitivity" / "study.csv"
+
+STUDY_CAPTION = (
+    "{name} against each parameter varied alone (the baseline, 'base', in every panel): the "
+    "mean over the study's 5 replicates (each 4 maps × 6 tuples per class, as the paper's "
+    "run), bars the range over replicates; dashed red: the paper's value."
+)
+
+
+def _write_study_figures(out: Path = GENERATED, study: Path = STUDY) -> None:
+    """Draw the sensitivity study's figures from its committed ``study.csv``.
+
+    Writes ``sensitivity_*.png`` and ``sensitivity_figures.md`` into ``out`` (a notice
+    instead when the study file or matplotlib is missing), so the figures come from the
+    committed numbers and are never committed themselves. Figures newer than the study file
+    are kept (``mkdocs serve`` must not rebuild in a loop).
+    """
+    index = out / "sensitivity_figures.md"
+    out.mkdir(parents=True, exist_ok=True)
+    try:
+        os.environ.setdefault("MPLBACKEND", "Agg")
+        from csmisspec_theory.sweeps.sensitivity_report import HEADLINE, plot_study, read_study
+
+        names = [f"sensitivity_{n}.png" for n in range(len(HEADLINE))]
+        stale = [p for p in (out / n for n in names)
+                 if not p.is_file() or p.stat().st_mtime < study.stat().st_mtime]  # fmt: skip
+        if stale:
+            names = plot_study(read_study(study), out)
+    except (ImportError, OSError) as exc:  # a missing study file or extra: say so
+        log.info("sensitivity figures not drawn: %s", exc)
+        _write(index, _NOTICE.format(what="sensitivity figures"))
+        return
+    lines = []
+    for name, title in zip(names, HEADLINE, strict=True):
+        lines += [
+            "<figure markdown>",
+            f"  ![{title}](generated/{name})",
+            f"  <figcaption>{STUDY_CAPTION.format(name=title)}</figcaption>",
+            "</figure>",
+            "",
+        ]
+    _write(index, "\n".join(lines) + "\n")
+
+
 def on_pre_build(config: Any) -> None:
     """Make sure the generated files exist before MkDocs collects the files."""
     if not (TUTORIAL_GENERATED / "gridworld_tuple.png").is_file():
@@ -193,6 +237,7 @@ def on_pre_build(config: Any) -> None:
         _write(GENERATED / "claims.md", _NOTICE.format(what="claim checks"))
     _nest(GENERATED)
     _write_figures_index(GENERATED)
+    _write_study_figures()
 
 
 def _proof_block(match: re.Match[str]) -> str:
