@@ -98,6 +98,7 @@ exclude_docs: |
   hooks/
   examples/
   reproduction/generated/*.md
+  reproduction/sensitivity/*.md
   tutorial/generated/*.md
   tutorial/generated/*.txt
   assets/vendor/README.md

@@ -237,3 +237,21 @@ def test_the_figures_quoted_on_the_reproduction_page_are_the_committed_study() -
         assert all(r[f"{c} median ΔH opposite to paper"] for r in rows)
     assert not any(r["C5"] for r in rows if r is at180)
     assert max(abs(r["entropy_change.A3.median"]) for r in rows) < 0.045
+
+
+def test_the_docs_draw_the_study_figures_from_the_committed_numbers(tmp_path: Path) -> None:
+    pytest.importorskip("mkdocs")
+    pytest.importorskip("matplotlib")
+    hook = runpy.run_path(str(ROOT / "docs" / "hooks" / "reproduction.py"))
+    lines = (ROOT / "docs" / "reproduction" / "sensitivity" / "study.csv").read_text("utf-8")
+    small = tmp_path / "study.csv"  # the baseline and two settings: one panel, quick to draw
+    small.write_text("\n".join(lines.splitlines()[:4]) + "\n", encoding="utf-8")
+    hook["_write_study_figures"](tmp_path, small)
+    index = (tmp_path / "sensitivity_figures.md").read_text(encoding="utf-8")
+    assert index.count("<figure markdown>") == 6
+    assert sorted(p.name for p in tmp_path.glob("*.png")) == [
+        f"sensitivity_{n}.png" for n in range(6)
+    ]
+    missing = tmp_path / "none"
+    hook["_write_study_figures"](missing, tmp_path / "absent.csv")  # a notice, not a failure
+    assert "Not generated in this build" in (missing / "sensitivity_figures.md").read_text()

@@ -150,7 +150,7 @@ def _deviation_notes(distance: Distance) -> dict[str, str]:
         mean = max(distance.of_table(table), key=lambda s: abs(s.z) if s.statistic == "mean"
                    else -1.0)  # fmt: skip
         notes[table] = (
-            f"**Deviation: the size.** Our regrets spread wider than the paper's: the std is "
+            "**Deviation: the size.** The std of our regret is "
             f"{ratios} the paper's; {mean.row}'s mean regret is {mean.ours:.3f} against "
             f"{mean.paper:.3f} ({mean.z:+.1f} of the paper's std). Why (our lava maps, master "
             f"sets, θ*, horizon …) is measured on the {link}."
