@@ -255,3 +255,18 @@ def test_the_docs_draw_the_study_figures_from_the_committed_numbers(tmp_path: Pa
     missing = tmp_path / "none"
     hook["_write_study_figures"](missing, tmp_path / "absent.csv")  # a notice, not a failure
     assert "Not generated in this build" in (missing / "sensitivity_figures.md").read_text()
+
+
+def test_task_files_from_before_the_setting_factor_still_load(tmp_path: Path) -> None:
+    """A sweep folder written before the factor existed (no 'setting' column) still reports."""
+    pq = pytest.importorskip("pyarrow.parquet")
+    from csmisspec_theory.sweeps import load_results, run_sweep
+
+    config = SweepConfig(worlds=(0,), classes=("A1", "B2"), ks=(24,), tuples=3, output="o",
+                         base=tmp_path)  # fmt: skip
+    run_sweep(config, workers=0, progress="none")
+    files = sorted((tmp_path / "o").rglob("part-*.parquet"))
+    old = pq.read_table(files[0])
+    pq.write_table(old.drop(["setting"]), files[0])
+    rows = load_results(tmp_path / "o")
+    assert list(rows["setting"]) == ["paper"] * 6

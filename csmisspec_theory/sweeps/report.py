@@ -60,6 +60,9 @@ def load_results(folder: str | Path) -> Any:
         raise InvalidArgumentError(
             f"{str(root)!r}: a task file is not a sweep's Parquet file ({exc})"
         ) from None
+    if "setting" not in frame.columns:  # task files from before the setting factor
+        frame["setting"] = "paper"
+    frame["setting"] = frame["setting"].fillna("paper")
     order = [*FACTORS, "tuple_id"]
     missing = [c for c in [*order, *MEASURES] if c not in frame.columns]
     if missing:
