@@ -151,9 +151,9 @@ class _LineProgress:
 
     def update(self, task: int, *, advance: int, description: str) -> None:
         elapsed = time.perf_counter() - self.start
-        if advance == 0:  # progress within the running stage: say what it is doing
+        if advance == 0:  # progress within the running stage, indented under the stage lines
             if self.echo is not None:
-                self.echo(f"[{self.done}/{self.total}] {description} ({elapsed:.1f} s)")
+                self.echo(f"      {description} ({elapsed:.1f} s)")
             return
         self.done += advance
         if self.echo is not None:
