@@ -42,6 +42,12 @@ refused up front beyond: a sweep's rows over a paper world's master set need ``2
 bytes, e.g. 10⁵ rows × n = 9 are 1.7 MiB)."""
 
 
+def _core_schema(table: Any) -> Any:
+    """A task file's schema without the ``setting`` column (absent from earlier files)."""
+    names = table.schema.names
+    return table.schema.remove(names.index("setting")) if "setting" in names else table.schema
+
+
 def load_results(folder: str | Path) -> Any:
     """A sweep's rows as a pandas DataFrame, in a fixed order (factors, then ``tuple_id``).
 
@@ -81,13 +87,17 @@ def load_results(folder: str | Path) -> Any:
             raise InvalidArgumentError(
                 f"{str(root)!r}: task file {name} is not a sweep's Parquet file ({exc}); {rerun}"
             ) from None
-        if tables and not table.schema.equals(tables[0].schema):
+        if tables and not _core_schema(table).equals(_core_schema(tables[0])):
             raise InvalidArgumentError(
                 f"{str(root)!r}: task file {name} has another schema than "
                 f"{DATA}/{files[0].name} (columns {table.column_names[:4]}…); {rerun}"
             )
         tables.append(table)
-    frame = pa.concat_tables(tables).to_pandas()
+    # files from before the setting factor (sweep format 2) lack its column: the paper setting
+    frame = pa.concat_tables(tables, promote_options="default").to_pandas()
+    if "setting" not in frame.columns:
+        frame["setting"] = "paper"
+    frame["setting"] = frame["setting"].fillna("paper")
     order = [*FACTORS, "tuple_id"]
     missing = [c for c in [*order, *MEASURES] if c not in frame.columns]
     if missing:

@@ -198,7 +198,8 @@ def _adopt(folder: Path, spec: TaskSpec) -> str | None:
     except (pa.ArrowException, OSError):
         return "an unrecorded file that is not a readable Parquet table"
     names = set(table.column_names)
-    if not {"task", "tuple_id", *FACTORS} <= names:
+    # a file from before the setting factor lacks its column (its rows are the paper setting)
+    if not {"task", "tuple_id", *FACTORS} - {"setting"} <= names:
         return "an unrecorded file without a task's columns"
     ids = np.asarray(table.column("tuple_id").to_numpy(zero_copy_only=False))
     expected = np.arange(spec.start, spec.start + spec.count)
