@@ -133,6 +133,41 @@ def test_auc_counts_ties_as_half() -> None:
         auc([math.nan], [0.0])
 
 
+def pairwise_auc(positive: list[float], negative: list[float]) -> float:
+    """The all-pairs definition with plain Python: wins count 1, ties ½ (the oracle)."""
+    score = 0.0
+    for a in positive:
+        for b in negative:
+            score += 1.0 if a > b else 0.5 if a == b else 0.0
+    return score / (len(positive) * len(negative))
+
+
+_scores = st.lists(
+    st.sampled_from([-math.inf, -1.0, 0.0, 0.5, 1.0, 2.0, math.inf])
+    | st.floats(-3, 3, allow_nan=False),
+    min_size=1,
+    max_size=30,
+)
+
+
+@given(_scores, _scores)
+def test_auc_equals_the_all_pairs_definition(positive: list[float], negative: list[float]) -> None:
+    # Scores drawn from a small pool make ties and infinities common.
+    assert auc(positive, negative) == pytest.approx(pairwise_auc(positive, negative), abs=1e-12)
+    assert auc(positive, negative) + auc(negative, positive) == pytest.approx(1.0, abs=1e-12)
+
+
+def test_auc_of_large_score_arrays_is_fast() -> None:
+    # 2 × 10⁵ scores each: the all-pairs count would ask for 37 GiB (issue 25).
+    rng = np.random.default_rng(0)
+    pos = rng.integers(0, 1000, size=200_000).astype(float) + 1.0
+    neg = rng.integers(0, 1000, size=200_000).astype(float)
+    # For X, Y uniform on 0..999, P(X + 1 > Y) + ½ P(X + 1 = Y): of the 1000² equally likely
+    # (x, y), 1000·1001/2 have y ≤ x and 999 have y = x + 1. The sample AUC is within 5e-3.
+    exact = (1000 * 1001 / 2 + 0.5 * 999) / 1000**2
+    assert auc(pos, neg) == pytest.approx(exact, abs=5e-3)
+
+
 def test_bad_evidence_tables() -> None:
     prior = Prior([[0.0], [1.0]])
     with pytest.raises(InvalidArgumentError, match="array of log-likelihoods"):

@@ -226,6 +226,21 @@ def rank_check(
 def auc(positive: npt.ArrayLike, negative: npt.ArrayLike) -> float:
     """ROC AUC ``P(S⁺ > S⁻) + ½ P(S⁺ = S⁻)`` (Mann–Whitney; ties count one half).
 
+    Args:
+        positive: ``(n⁺,)`` scores of the positive cases (``±inf`` allowed, NaN refused).
+        negative: ``(n⁻,)`` scores of the negative cases.
+
+    Returns:
+        The share of (positive, negative) pairs the positive wins, a tie counting ½.
+
+    Raises:
+        InvalidArgumentError: For an empty array or a NaN score.
+
+    Notes:
+        Time ``O((n⁺ + n⁻) log n⁻)``, memory ``O(n⁺ + n⁻)``: the negatives are sorted once and
+        each positive counts the negatives below it and equal to it by binary search. The
+        counts are exact integers, so the value is the all-pairs definition's to the bit.
+
     Examples:
         >>> auc([3.0, 2.0], [1.0, 2.0])
         0.875
@@ -234,6 +249,8 @@ def auc(positive: npt.ArrayLike, negative: npt.ArrayLike) -> float:
     neg = float_array(negative, "negative", 1, allow_inf=True)
     if pos.size == 0 or neg.size == 0:
         raise InvalidArgumentError("auc needs non-empty arrays of positive and negative scores")
-    greater = (pos[:, None] > neg[None, :]).sum()
-    ties = (pos[:, None] == neg[None, :]).sum()
+    ordered = np.sort(neg)
+    below = np.searchsorted(ordered, pos, side="left")
+    greater = int(below.sum())
+    ties = int((np.searchsorted(ordered, pos, side="right") - below).sum())
     return float((greater + 0.5 * ties) / (pos.size * neg.size))
