@@ -322,6 +322,7 @@ def optimal_choice(
     Raises:
         InvalidArgumentError: If ``human`` is empty or has duplicates, a reward is not finite,
             or ``tol`` is negative or NaN.
+        InvalidTypeError: If ``human`` or ``prefer`` is not a collection of hashable choices.
 
     Examples:
         >>> optimal_choice(["x", "y", "z"], {"x": 1.0, "y": 2.0, "z": 2.0}, prefer=["z"])
@@ -330,9 +331,24 @@ def optimal_choice(
     h = as_choice_set(human, "human")
     t = check_tol(tol)
     h_set = set(h)
-    extra = [c for c in dict.fromkeys(prefer) if c not in h_set]
+    preferred = _preferred(prefer)
+    extra = [c for c in preferred if c not in h_set]
     values = _reward_values(reward, [*h, *extra])
-    return _optimal_choice(h, values, set(prefer), t)
+    return _optimal_choice(h, values, set(preferred), t)
+
+
+def _preferred(prefer: Iterable[T]) -> tuple[T, ...]:
+    """``prefer`` as distinct choices in order: any iterable of hashables (may be empty)."""
+    if isinstance(prefer, str | bytes) or not isinstance(prefer, Iterable):
+        raise InvalidTypeError(
+            f"prefer must be a collection of choices (the robot's set), got {type(prefer).__name__}"
+        )
+    try:
+        return tuple(dict.fromkeys(prefer))
+    except TypeError:
+        raise InvalidTypeError(
+            "prefer holds an unhashable choice (a list or an array?); choices must be hashable"
+        ) from None
 
 
 def _optimal_choice(h: Sequence[T], values: Mapping[T, float], prefer: set[T], tol: float) -> T:

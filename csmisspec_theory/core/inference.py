@@ -47,6 +47,7 @@ from csmisspec_theory.errors import (
 from csmisspec_theory.validation import (
     TIE_TOL,
     as_array,
+    as_sequence,
     check_beta,
     check_index,
     float_array,
@@ -229,7 +230,7 @@ def posterior_sequence(
     """
     if not isinstance(prior, Prior):
         raise InvalidTypeError(f"prior must be a Prior, got {type(prior).__name__}")
-    obs = list(observations)
+    obs = as_sequence(observations, "observations")
     if not obs:
         raise InvalidArgumentError("observations is empty; give at least one observation")
     for i, o in enumerate(obs):

@@ -46,6 +46,8 @@ from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
 from csmisspec_theory.validation import (
     TIE_TOL,
+    as_sequence,
+    check_flag,
     check_method,
     check_pair_masks,
     check_tol,
@@ -133,10 +135,13 @@ class ChoiceProblem:
             raise InvalidArgumentError(
                 f"theta_star must have shape ({self.prior.dim},), got {t.shape}"
             )
-        if self.elements is not None and len(self.elements) != v.size:
-            raise InvalidArgumentError(
-                f"elements has {len(self.elements)} entries for {v.size} master values"
-            )
+        if self.elements is not None:
+            elements = as_sequence(self.elements, "elements")
+            if len(elements) != v.size:
+                raise InvalidArgumentError(
+                    f"elements has {len(elements)} entries for {v.size} master values"
+                )
+            object.__setattr__(self, "elements", elements)
         object.__setattr__(self, "values", readonly(u))
         object.__setattr__(self, "true_values", readonly(v))
         object.__setattr__(self, "theta_star", readonly(t))
@@ -202,6 +207,8 @@ def evaluate(
     Raises:
         UndefinedMeasureError: When a tuple is DETECTABLE (``c_H ∉ C_R``): ``B_R`` is undefined.
         InvalidArgumentError: For masks of the wrong shape or empty sets.
+        InvalidTypeError: For a ``keep_probs`` that is not ``True`` or ``False``, or models
+            without the methods the pipeline calls.
 
     Examples:
         Three options with features ``(quality,)``; the human considered two of them, the
@@ -227,6 +234,7 @@ def evaluate(
         raise InvalidTypeError(f"problem must be a ChoiceProblem, got {type(problem).__name__}")
     r, h = check_pair_masks(robot, human, problem.size)
     t = check_tol(tol)
+    keep_probs = check_flag(keep_probs, "keep_probs")
     check_method(human_model, "human_model", "choose")
     check_method(robot_model, "robot_model", "beliefs")
     if reference_model is not None:

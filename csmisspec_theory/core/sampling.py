@@ -81,9 +81,9 @@ def _values(values: npt.ArrayLike) -> npt.NDArray[np.float64]:
 def _paper_code(code: MisspecificationClass | str) -> MisspecificationClass:
     try:
         m = code if isinstance(code, MisspecificationClass) else MisspecificationClass(code)
-    except ValueError:
+    except (ValueError, TypeError):
         raise InvalidArgumentError(
-            f"unknown class {code!r}; expected one of A1 A2 A3 B2 B3"
+            f"unknown class {code!r:.40}; expected one of A1 A2 A3 B2 B3"
         ) from None
     if not m.is_paper_class:
         raise InvalidArgumentError(f"class {m} cannot be sampled; expected one of A1 A2 A3 B2 B3")
@@ -266,8 +266,10 @@ def sample_tuples(
         isinstance(max_union, bool) or not isinstance(max_union, int | np.integer)
     ):
         raise InvalidTypeError(f"max_union must be an integer or None, got {max_union!r}")
-    if method not in ("sequential", "vectorised"):
-        raise InvalidArgumentError(f"method must be 'sequential' or 'vectorised', got {method!r}")
+    if not isinstance(method, str) or method not in ("sequential", "vectorised"):
+        raise InvalidArgumentError(
+            f"method must be 'sequential' or 'vectorised', got {method!r:.40}"
+        )
     if symmetric and (m is not M.A3 or size % 2):
         raise InvalidArgumentError(
             f"symmetric sampling needs class A3 and an even size, got {m} and {size}"
@@ -367,12 +369,13 @@ def sample_class_tuples(
     Raises:
         ImpossibleRequestError: When a class cannot be supplied (the message says why).
         InvalidArgumentError: For an unknown mode or class.
+        InvalidTypeError: For classes that are not an ordered collection of class names.
     """
-    if a2 not in ("mirror", "independent"):
-        raise InvalidArgumentError(f"a2 must be 'mirror' or 'independent', got {a2!r}")
-    if a3 not in ("independent", "symmetric"):
-        raise InvalidArgumentError(f"a3 must be 'independent' or 'symmetric', got {a3!r}")
-    codes = [_paper_code(c) for c in classes]
+    if not isinstance(a2, str) or a2 not in ("mirror", "independent"):
+        raise InvalidArgumentError(f"a2 must be 'mirror' or 'independent', got {a2!r:.40}")
+    if not isinstance(a3, str) or a3 not in ("independent", "symmetric"):
+        raise InvalidArgumentError(f"a3 must be 'independent' or 'symmetric', got {a3!r:.40}")
+    codes = [_paper_code(c) for c in as_sequence(classes, "classes")]
     if a2 == "mirror" and M.A2 in codes and M.A1 not in codes:
         raise InvalidArgumentError("a2='mirror' draws A2 as the swaps of A1: include A1")
     out: dict[MisspecificationClass, list[IndexPair]] = {}

@@ -135,13 +135,19 @@ class SymmetricDistribution(Generic[T]):
         Each pair keeps half its weight and gives the other half to its swap (which is added
         to the support when missing).
 
+        Raises:
+            InvalidTypeError: For pairs that are not an ordered collection of pairs of choice
+                sets, or weights that are not real numbers.
+            InvalidArgumentError: For weights that are not a finite, non-negative ``(n,)``
+                array with a positive sum.
+
         Examples:
             >>> d = SymmetricDistribution.closure([(("a",), ("a", "b"))])
             >>> [(x, y) for x, y in d.pairs], d.weights.tolist()
             ([(('a',), ('a', 'b')), (('a', 'b'), ('a',))], [0.5, 0.5])
         """
-        given = [cls._as_pair(p, i) for i, p in enumerate(pairs)]
-        w0 = [1.0] * len(given) if weights is None else [float(x) for x in weights]
+        given = [cls._as_pair(p, i) for i, p in enumerate(as_sequence(pairs, "pairs"))]
+        w0 = [1.0] * len(given) if weights is None else float_array(weights, "weights", 1).tolist()
         if len(w0) != len(given):
             raise InvalidArgumentError(
                 f"weights must have one entry per pair ({len(given)}), got {len(w0)}"

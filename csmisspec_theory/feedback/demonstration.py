@@ -251,8 +251,17 @@ def _refuse_empty(
     return masks
 
 
+def _listed(value: object, name: str) -> list[Any]:
+    """``value`` as a list, refusing a non-iterable (a float, ``None``) or a string by name."""
+    if not isinstance(value, Iterable) or isinstance(value, str | bytes):
+        raise InvalidTypeError(
+            f"{name} must be a list of Trajectory objects, got {type(value).__name__}"
+        )
+    return list(value)
+
+
 def _master_items(master: Sequence[Trajectory]) -> list[Trajectory]:
-    items = list(master)
+    items = _listed(master, "master")
     if not items:
         raise InvalidArgumentError("master is empty; it must hold at least one trajectory")
     for i, traj in enumerate(items):
@@ -423,8 +432,8 @@ def evaluate_pair(
         (True, True)
     """
     w, t_star, pr = _check_common(world, theta_star, prior)
-    r = list(robot)
-    h = list(human)
+    r = _listed(robot, "robot")
+    h = _listed(human, "human")
     for name, items in (("robot", r), ("human", h)):
         if not items:
             raise InvalidArgumentError(f"{name} is empty; a choice set needs at least one element")

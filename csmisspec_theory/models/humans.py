@@ -74,6 +74,9 @@ class OptimalHuman:
         return classify_masks(values, robot, human, tol=self.tol)
 
 
+_MAX_INDEX = int(np.iinfo(np.intp).max)
+
+
 @dataclass(frozen=True)
 class GivenChoices:
     """A human model that makes given choices: master indices, one per tuple (or one for all).
@@ -94,14 +97,19 @@ class GivenChoices:
     def __post_init__(self) -> None:
         c: tuple[int, ...] | int
         if is_real(self.choices) or isinstance(self.choices, bool):
-            c = low = as_int(self.choices, "choices")
+            c = low = high = as_int(self.choices, "choices")
         else:
             arr = as_array(self.choices, "choices")
             fast = arr.ndim == 1 and arr.dtype.kind in "iu"  # an integer vector: no loop
             c = tuple(arr.tolist()) if fast else tuple(as_indices(self.choices, "choices"))
-            low = min(c, default=0)
+            low, high = min(c, default=0), max(c, default=0)
         if low < 0:
             raise InvalidArgumentError(f"choices must be master indices >= 0, got {self.choices}")
+        if high > _MAX_INDEX:
+            raise InvalidArgumentError(
+                f"choices must be master indices, got {high}: over the largest index "
+                f"{_MAX_INDEX} (no master set is that large)"
+            )
         object.__setattr__(self, "choices", c)
 
     def choose(self, values: FloatArray, robot: BoolArray, human: BoolArray) -> IntArray:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import os
 from collections.abc import Iterable
 
@@ -25,9 +26,17 @@ from csmisspec_theory.validation import (
 )
 from csmisspec_theory.worlds.gridworld.world import MAX_CELLS, Cell, as_cell, validate_lava
 
-__all__ = ["generate_lava", "load_lava", "save_lava"]
+__all__ = ["MAX_LAVA_FILE_BYTES", "generate_lava", "load_lava", "save_lava"]
 
 _TEXT_SUFFIXES = (".csv", ".txt")
+
+MAX_LAVA_FILE_BYTES = 16 * 2**20
+"""The most bytes :func:`load_lava` reads (16 MiB).
+
+A grid holds at most :data:`~csmisspec_theory.worlds.gridworld.world.MAX_CELLS` cells: as
+``.npy`` that is 320 KB, as text with every value written by :func:`repr` about 1 MB, so the
+limit leaves room for comments and wide spacing while a link to ``/dev/zero`` or a huge file
+is refused after one bounded read."""
 
 MIN_RADIUS = 1e-3
 """The narrowest bump :func:`generate_lava` accepts, in cells."""
@@ -156,7 +165,9 @@ def load_lava(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
         InvalidArgumentError: For an unknown suffix, a directory, an unreadable or pickled
             ``.npy`` file, a text file that is not UTF-8 (a byte-order mark is accepted), a
             text line with a non-numeric value, ragged rows, an empty grid, or values that are
-            not finite or outside ``[0, 1]``. The message names the file (and line).
+            not finite or outside ``[0, 1]``, or a file over :data:`MAX_LAVA_FILE_BYTES` (read
+            no further: a link to ``/dev/zero`` is refused at once). The message names the
+            file (and line).
         InvalidTypeError: For a path that is not a string or path-like, or a ``.npy`` array of
             a non-numeric dtype.
     """
@@ -166,22 +177,20 @@ def load_lava(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
     if os.path.isdir(path):
         raise InvalidArgumentError(f"{os.fspath(path)!r} is a directory, not a lava file")
     name = f"lava file {os.fspath(path)!r}"
+    raw = _read_bounded(path, name)
     if suffix == ".npy":
         try:
-            data = np.load(path, allow_pickle=False)
+            data = np.load(io.BytesIO(raw), allow_pickle=False)
         except (ValueError, OSError, EOFError) as exc:
             raise InvalidArgumentError(f"{name} is not a readable .npy array: {exc}") from None
         return validate_lava(data, name)
     rows: list[list[float]] = []
     try:
-        with open(path, "rb") as handle:
-            text_all = handle.read().decode("utf-8-sig")
+        text_all = raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise InvalidArgumentError(
             f"{name} is not UTF-8 text (byte {exc.start}); save it as UTF-8 or as .npy"
         ) from None
-    except OSError as exc:
-        raise InvalidArgumentError(f"{name} cannot be read: {describe_os_error(exc)}") from None
     if "\x00" in text_all:
         raise InvalidArgumentError(f"{name} is a binary file, not a text grid")
     for lineno, line in enumerate(text_all.splitlines(), start=1):
@@ -207,6 +216,21 @@ def load_lava(path: str | os.PathLike[str]) -> npt.NDArray[np.float64]:
     return validate_lava(np.array(rows, dtype=np.float64), name)
 
 
+def _read_bounded(path: str | os.PathLike[str], name: str) -> bytes:
+    """The file's bytes, refusing (after reading at most one byte more) a file over the limit."""
+    try:
+        with open(path, "rb") as handle:
+            raw = handle.read(MAX_LAVA_FILE_BYTES + 1)
+    except OSError as exc:
+        raise InvalidArgumentError(f"{name} cannot be read: {describe_os_error(exc)}") from None
+    if len(raw) > MAX_LAVA_FILE_BYTES:
+        raise InvalidArgumentError(
+            f"{name} is larger than the limit of {MAX_LAVA_FILE_BYTES // 2**20} MiB for a lava "
+            f"grid (at most {MAX_CELLS:,} cells); is it the right file?"
+        )
+    return raw
+
+
 def _is_float(token: str) -> bool:
     try:
         float(token)
@@ -226,8 +250,10 @@ def save_lava(path: str | os.PathLike[str], lava: npt.ArrayLike) -> None:
         lava: ``(H, W)`` lava grid, validated as for :class:`Gridworld`.
 
     Raises:
-        InvalidArgumentError: For an unknown suffix or an invalid lava grid.
-        InvalidTypeError: For a non-numeric lava grid.
+        InvalidArgumentError: For an unknown suffix, an invalid lava grid, a path that is a
+            directory, or a file that cannot be written (the message names it and the reason).
+        MissingFileError: When the folder to save into does not exist.
+        InvalidTypeError: For a non-numeric lava grid or a path that is not path-like.
 
     Examples:
         >>> import tempfile, pathlib
@@ -242,10 +268,23 @@ def save_lava(path: str | os.PathLike[str], lava: npt.ArrayLike) -> None:
     """
     suffix = _suffix(path)
     arr = validate_lava(lava)
-    if suffix == ".npy":
-        with open(path, "wb") as handle:
-            np.save(handle, np.array(arr), allow_pickle=False)
-        return
-    with open(path, "w", encoding="utf-8") as handle:
-        for row in arr:
-            handle.write(",".join(repr(float(v)) for v in row) + "\n")
+    target = as_path(path)
+    if target.is_dir():
+        raise InvalidArgumentError(f"{os.fspath(path)!r} is a directory; give a file to save into")
+    if not target.parent.is_dir():
+        raise MissingFileError(
+            f"cannot save lava to {os.fspath(path)!r}: the folder {os.fspath(target.parent)!r} "
+            "does not exist"
+        )
+    try:
+        if suffix == ".npy":
+            with open(target, "wb") as handle:
+                np.save(handle, np.array(arr), allow_pickle=False)
+            return
+        with open(target, "w", encoding="utf-8") as handle:
+            for row in arr:
+                handle.write(",".join(repr(float(v)) for v in row) + "\n")
+    except OSError as exc:
+        raise InvalidArgumentError(
+            f"cannot save lava to {os.fspath(path)!r}: {describe_os_error(exc)}"
+        ) from None
