@@ -15,9 +15,12 @@ soaks it (2,000 mutations a target).
 
 from __future__ import annotations
 
+import atexit
 import dataclasses
 import functools
 import math
+import shutil
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -89,6 +92,29 @@ JUNK: st.SearchStrategy[Any] = st.one_of(
             np.int64(-5),
             Path("/nonexistent/x.csv"),
             lambda *a: None,
+        ]
+    ),
+    # Kinds that found issue 25's last raw exceptions: numpy scalars where ints (or a
+    # sequence) are expected, 2-D arrays where a key is expected, flags as arrays or strings.
+    st.sampled_from(
+        [
+            np.int64(-1),
+            np.int64(0),
+            np.int64(2**62),
+            np.uint64(2**63),
+            np.int32(3),
+            np.float32(1.5),
+            np.float64(2.0),
+            np.bool_(True),
+            np.zeros((2, 2)),
+            np.zeros((2, 2), dtype=np.int64),
+            np.array([]),
+            np.array([True]),
+            np.array("A1"),
+            "no",
+            "yes",
+            "False",
+            2**64,
         ]
     ),
 )
@@ -189,7 +215,11 @@ def ctx() -> dict[str, Any]:
     robot[0, :] = True
     human = robot.copy()
     sd = cs.SymmetricDistribution([(("a",), ("a", "b")), (("a", "b"), ("a",))])
+    scratch = Path(tempfile.mkdtemp(prefix="csmisspec-fuzz-"))
+    atexit.register(shutil.rmtree, scratch, ignore_errors=True)
     return {
+        "lava_path": scratch / "lava.csv",
+        "problem": cs.demonstration_problem(world, master, prior, cs.default_theta_star(8)),
         "world": world,
         "prior": prior,
         "master": master,
@@ -236,7 +266,10 @@ TARGETS: dict[str, Target] = {
     "relation": (cs.relation, lambda c: ([["a"], ["a", "b"]], {})),
     "classify": (cs.classify, lambda c: ([["a", "b"], ["a"], {"a": 1.0, "b": 2.0}], {"tol": 0.0})),
     "as_choice_set": (cs.as_choice_set, lambda c: ([["a", "b"]], {})),
-    "optimal_choice": (cs.optimal_choice, lambda c: ([["a", "b"], {"a": 1.0, "b": 2.0}], {})),
+    "optimal_choice": (
+        cs.optimal_choice,
+        lambda c: ([["a", "b"], {"a": 1.0, "b": 2.0}], {"prefer": ["a"], "tol": 0.0}),
+    ),
     "tie_classes": (cs.tie_classes, lambda c: ([[1.0, 2.0, 2.0]], {"tol": 0.0})),
     "swap": (cs.swap, lambda c: ([((0,), (0, 1))], {})),
     "entropy_change": (cs.entropy_change, lambda c: ([c["belief"], c["belief"]], {})),
@@ -303,6 +336,52 @@ TARGETS: dict[str, Target] = {
         lambda c: ([[0.0, 1.0, 2.0, 3.0], "A1", 1, np.random.default_rng(0)], {}),
     ),
     "seeded_gridworld": (cs.seeded_gridworld, lambda c: ([0, (3, 3)], {"horizon": 5})),
+    "sample_class_tuples": (
+        cs.sample_class_tuples,
+        lambda c: (
+            [[0.0, 1.0, 2.0, 3.0], np.random.default_rng(0)],
+            {"per_class": 1, "classes": ("A1", "A2"), "a2": "mirror", "a3": "independent"},
+        ),
+    ),
+    "SymmetricDistribution.closure": (
+        cs.SymmetricDistribution.closure,
+        lambda c: ([[(("a",), ("a", "b"))], [2.0]], {}),
+    ),
+    "posterior_sequence": (
+        cs.posterior_sequence,
+        lambda c: ([[cs.Observation.linear(c["features"], 0, c["prior"])], c["prior"], 1.0], {}),
+    ),
+    "evaluate_pair": (
+        cs.evaluate_pair,
+        lambda c: ([c["world"], c["master"], c["master"], c["theta_star"], c["prior"], 1.0], {}),
+    ),
+    "evaluate_pairs": (
+        cs.evaluate_pairs,
+        lambda c: (
+            [c["world"], c["master"], [([0, 1], [0, 1])], c["theta_star"], c["prior"], 1.0],
+            {"chunk_size": None},
+        ),
+    ),
+    "save_lava": (cs.save_lava, lambda c: ([c["lava_path"], [[0.0, 0.5]]], {})),
+    "ChoiceProblem": (
+        cs.ChoiceProblem,
+        lambda c: (
+            [c["values"], c["features"] @ c["theta_star"], c["prior"], c["theta_star"]],
+            {"planner": cs.choice_planner(c["features"]), "elements": c["master"]},
+        ),
+    ),
+    "evaluate": (
+        cs.evaluate,
+        lambda c: (
+            [c["problem"], c["robot"], c["human"]],
+            {
+                "human_model": cs.OptimalHuman(),
+                "robot_model": cs.BoltzmannRobot(),
+                "tol": 1e-9,
+                "keep_probs": False,
+            },
+        ),
+    ),
     "ReproductionConfig": (
         lambda **kw: cs.ReproductionConfig(**kw),
         lambda c: ([], {"seed": 0, "k": 8, "beta": 1.0, "samples": 10}),
@@ -377,7 +456,58 @@ def _samples() -> dict[str, Callable[[], Any]]:
         "circle_prior(2**31)": lambda: cs.circle_prior(2**31),
         "sample 10**10": lambda: c["sd"].sample(rng, 10**10),
         "Gridworld 1000 x 1000": lambda: cs.Gridworld(np.zeros((1000, 1000))),
+        # issue 25
+        "closure weights 5": lambda: cs.SymmetricDistribution.closure([(("a",), ("a",))], 5),  # type: ignore[arg-type]
+        "closure weights 'x'": lambda: cs.SymmetricDistribution.closure([(("a",), ("a",))], "x"),  # type: ignore[arg-type]
+        "closure weights 10**400": lambda: cs.SymmetricDistribution.closure(
+            [(("a",), ("a",))], [10**400]
+        ),
+        "optimal_choice prefer 2-D": lambda: cs.optimal_choice(
+            ["a"], {"a": 1.0}, prefer=np.zeros((2, 2))
+        ),
+        "save_lava missing folder": lambda: cs.save_lava("/no/such/dir/x.csv", [[0.0]]),
+        "posterior_sequence int64": lambda: cs.posterior_sequence(np.int64(-1), c["prior"]),  # type: ignore[arg-type]
+        "evaluate_pair float robot": lambda: cs.evaluate_pair(
+            c["world"],
+            1.5,
+            c["master"],
+            c["theta_star"],
+            c["prior"],  # type: ignore[arg-type]
+        ),
+        "evaluate_pairs float master": lambda: cs.evaluate_pairs(
+            c["world"],
+            1.5,
+            [([0], [0])],
+            c["theta_star"],
+            c["prior"],  # type: ignore[arg-type]
+        ),
+        "sample_class_tuples classes=True": lambda: cs.sample_class_tuples(
+            [0.0, 1.0, 2.0],
+            rng,
+            classes=True,  # type: ignore[arg-type]
+        ),
+        "ChoiceProblem elements=5": lambda: cs.ChoiceProblem(
+            c["values"],
+            c["features"] @ c["theta_star"],
+            c["prior"],
+            c["theta_star"],
+            cs.choice_planner(c["features"]),
+            elements=5,  # type: ignore[arg-type]
+        ),
+        "evaluate keep_probs=[]": lambda: _evaluate(keep_probs=np.array([])),
+        "evaluate keep_probs='no'": lambda: _evaluate(keep_probs="no"),
+        "GivenChoices(2**63)": lambda: cs.GivenChoices(2**63).choose(
+            np.zeros(2), np.ones((1, 2), bool), np.ones((1, 2), bool)
+        ),
     }
+
+
+def _evaluate(**kwargs: Any) -> Any:
+    c = ctx()
+    return cs.evaluate(
+        c["problem"], c["robot"], c["human"], human_model=cs.OptimalHuman(),
+        robot_model=cs.BoltzmannRobot(), **kwargs,
+    )  # fmt: skip
 
 
 @pytest.mark.parametrize("sample", sorted(_samples()))
@@ -407,6 +537,17 @@ def test_bad_lava_files_are_package_errors(tmp_path: Path, name: str, content: b
     path = tmp_path / name
     path.write_bytes(content)
     assert isinstance(outcome(cs.load_lava, path), CsMisspecError)
+
+
+def test_save_lava_onto_a_directory_or_into_a_missing_folder_is_a_package_error(
+    tmp_path: Path,
+) -> None:
+    folder = tmp_path / "grid.csv"
+    folder.mkdir()
+    assert isinstance(outcome(cs.save_lava, folder, [[0.0]]), CsMisspecError)
+    missing = outcome(cs.save_lava, tmp_path / "no" / "grid.csv", [[0.0]])
+    assert isinstance(missing, FileNotFoundError)
+    assert "no" in str(missing)
 
 
 def test_a_directory_and_a_missing_file_are_package_errors(tmp_path: Path) -> None:
