@@ -35,7 +35,6 @@ from csmisspec_theory.core.inference import (
     Observation,
     posterior,
     posterior_batch,
-    posterior_sequence,
     posterior_values,
     posterior_values_batch,
 )
@@ -57,6 +56,7 @@ from csmisspec_theory.core.sampling import (
     sample_tuples,
     swap,
 )
+from csmisspec_theory.core.sequential import posterior_prefixes, posterior_sequence
 from csmisspec_theory.core.symmetry import SymmetricDistribution, symmetrized
 from csmisspec_theory.errors import (
     CsMisspecError,
@@ -263,6 +263,7 @@ __all__ = [
     "plan_returns",
     "posterior",
     "posterior_batch",
+    "posterior_prefixes",
     "posterior_sequence",
     "posterior_values",
     "posterior_values_batch",

@@ -121,3 +121,70 @@ def test_feedback_step_validation(pool: dict[str, list[FeedbackStep]]) -> None:
         FeedbackStep(step.problem, step.robot[:-1], step.human, step.choice)
     with pytest.raises(cs.InvalidArgumentError, match="empty"):
         sequence_beliefs([], cs.circle_prior(K))
+
+
+@pytest.mark.parametrize("beta", [0.0, 1.5, np.inf])
+def test_every_prefix_is_the_posterior_of_that_prefix_bit_for_bit(
+    pool: dict[str, list[FeedbackStep]], beta: float
+) -> None:
+    prior = cs.circle_prior(K)
+    steps = [pool["A1"][i % len(pool["A1"])] for i in range(6)]
+    obs = [s.observation("robot") for s in steps]
+    rows = cs.posterior_prefixes(obs, prior, beta).probs
+    assert rows.shape == (6, K)
+    for n in range(6):
+        np.testing.assert_array_equal(
+            rows[n], cs.posterior_sequence(obs[: n + 1], prior, beta).probs
+        )
+
+
+def test_sequence_beliefs_of_2000_steps_is_one_pass(
+    pool: dict[str, list[FeedbackStep]], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Issue 25: 2,000 steps took minutes (each prefix recomputed from scratch). One pass
+    computes each step's likelihood once per side: 2 × 2,000 kernel calls, not ~2 × 2,000²/2."""
+    from csmisspec_theory.core import sequential
+
+    calls = 0
+    kernel = sequential.boltzmann_log_likelihoods
+
+    def counted(*args: object, **kwargs: object) -> object:
+        nonlocal calls
+        calls += 1
+        return kernel(*args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(sequential, "boltzmann_log_likelihoods", counted)
+    steps = [pool["B3"][i % len(pool["B3"])] for i in range(2000)]
+    bh, br = sequence_beliefs(steps, cs.circle_prior(K), 1.0)
+    assert calls == 2 * 2000
+    assert bh.probs.shape == br.probs.shape == (2000, K)
+    np.testing.assert_allclose(bh.probs.sum(axis=1), 1.0, rtol=1e-12)
+
+
+@pytest.mark.parametrize("beta", [0.25, 3.0])
+def test_expected_next_mass_draws_the_next_choice_with_the_models_beta(
+    pool: dict[str, list[FeedbackStep]], beta: float
+) -> None:
+    """E[B^{(n+1)}(θ_k)] = Σ_j P_β(j | θ_k, C_H) B^{(n+1)}(θ_k | j), with P_β the Boltzmann
+    human of the model's β (not β = 1), enumerated here with plain floats and sequential
+    updates by posterior_values."""
+    prior = cs.circle_prior(K)
+    history = pool["A3"][:3]
+    nxt = pool["B2"][0]
+    current = prior
+    for s in history:
+        o = s.observation("human")
+        current = cs.Prior(
+            prior.thetas, cs.posterior_values(o.values, o.chosen, current, beta).probs
+        )
+    cols = np.flatnonzero(nxt.human)
+    u = [float(nxt.problem.values[THETA_STAR, c]) for c in cols]
+    top = max(u)
+    weights = [np.exp(beta * (x - top)) for x in u]
+    expected = 0.0
+    for j, wj in enumerate(weights):
+        after = cs.posterior_values(nxt.problem.values[:, cols], j, current, beta)
+        expected += wj / sum(weights) * float(after.probs[THETA_STAR])
+    now, got = expected_next_mass(history, nxt.problem, nxt.human, prior, THETA_STAR, beta)
+    assert now == pytest.approx(float(current.weights[THETA_STAR]), rel=1e-10)
+    assert got == pytest.approx(expected, rel=1e-10)

@@ -47,7 +47,6 @@ from csmisspec_theory.errors import (
 from csmisspec_theory.validation import (
     TIE_TOL,
     as_array,
-    as_sequence,
     check_beta,
     check_index,
     float_array,
@@ -58,12 +57,13 @@ __all__ = [
     "ARGMAX_TOL",
     "BACKENDS",
     "Observation",
+    "argmax_likelihoods",
     "boltzmann_log_likelihoods",
     "default_backend",
+    "normalise_argmax_likelihoods",
     "normalise_log_likelihoods",
     "posterior",
     "posterior_batch",
-    "posterior_sequence",
     "posterior_values",
     "posterior_values_batch",
     "scaled_values",
@@ -198,65 +198,10 @@ def posterior_values(values: npt.ArrayLike, chosen: int, prior: Prior, beta: flo
         >>> posterior_values([[0.0, 1.0], [0.0, -1.0]], 1, prior).probs.round(4).tolist()
         [0.7311, 0.2689]
     """
+    from csmisspec_theory.core.sequential import posterior_sequence  # builds on this module
+
     obs = Observation(float_array(values, "values", 2), chosen)
     return posterior_sequence([obs], prior, beta)
-
-
-def posterior_sequence(
-    observations: Sequence[Observation], prior: Prior, beta: float = 1.0
-) -> Belief:
-    r"""The posterior after several independent observations: the product of their likelihoods.
-
-    ``B(θ_k | c_1…c_m) ∝ p_k Π_i P(c_i | θ_k, C_i)``, with the log-likelihoods added in the order
-    given. It equals updating on one observation at a time, using each posterior as the next
-    prior (to rounding), and for one observation it is :func:`posterior_values` exactly.
-
-    Args:
-        observations: The observations, each with a value matrix of ``K = prior.k`` rows.
-        prior: The prior.
-        beta: Rationality ``β`` (shared by the observations).
-
-    Raises:
-        InvalidArgumentError: For no observations, a value matrix with the wrong number of rows,
-            or a bad ``beta``.
-        ImpossibleObservationError: With ``beta = inf``, when no parameter with prior mass
-            explains every observation.
-
-    Examples:
-        >>> prior = Prior([[1.0], [-1.0]])
-        >>> obs = Observation.linear([[0.0], [1.0]], 1, prior)
-        >>> posterior_sequence([obs, obs], prior).probs.round(4).tolist()
-        [0.8808, 0.1192]
-    """
-    if not isinstance(prior, Prior):
-        raise InvalidTypeError(f"prior must be a Prior, got {type(prior).__name__}")
-    obs = as_sequence(observations, "observations")
-    if not obs:
-        raise InvalidArgumentError("observations is empty; give at least one observation")
-    for i, o in enumerate(obs):
-        if not isinstance(o, Observation):
-            raise InvalidTypeError(f"observations[{i}] must be an Observation, got {o!r}")
-        if o.values.shape[0] != prior.k:
-            raise InvalidArgumentError(
-                f"observations[{i}] has {o.values.shape[0]} value rows, the prior has K = "
-                f"{prior.k} parameters"
-            )
-    b = check_beta(beta)
-    if b == 0.0:
-        return BeliefBatch(prior.weights[None, :], prior.thetas)[0]
-    ones = [np.ones((1, o.values.shape[1]), dtype=bool) for o in obs]
-    picks = [np.array([o.chosen], dtype=np.intp) for o in obs]
-    if math.isinf(b):
-        lik = _argmax_lik_chunk(obs[0].values, ones[0], picks[0])
-        for o, m, c in zip(obs[1:], ones[1:], picks[1:], strict=True):
-            lik = lik * _argmax_lik_chunk(o.values, m, c)
-        probs = _argmax_posterior(lik, prior.weights, 0)
-    else:
-        loglik = boltzmann_log_likelihoods(scaled_values(obs[0].values, b), ones[0], picks[0])
-        for o, m, c in zip(obs[1:], ones[1:], picks[1:], strict=True):
-            loglik = loglik + boltzmann_log_likelihoods(scaled_values(o.values, b), m, c)
-        probs = normalise_log_likelihoods(loglik, prior.weights)
-    return BeliefBatch(readonly(probs), prior.thetas)[0]
 
 
 def posterior_batch(
@@ -378,8 +323,8 @@ def posterior_values_batch(
     for lo in range(0, P, chunk):
         hi = min(P, lo + chunk)
         if math.isinf(b):
-            lik = _argmax_lik_chunk(x, m[lo:hi], c[lo:hi], name)
-            out[lo:hi] = _argmax_posterior(lik, prior.weights, lo, name)
+            lik = argmax_likelihoods(x, m[lo:hi], c[lo:hi], name)
+            out[lo:hi] = normalise_argmax_likelihoods(lik, prior.weights, lo, name)
         else:
             loglik = boltzmann_log_likelihoods(x, m[lo:hi], c[lo:hi], backend=name)
             out[lo:hi] = normalise_log_likelihoods(loglik, prior.weights, backend=name)
@@ -479,7 +424,7 @@ def normalise_log_likelihoods(
     return probs
 
 
-def _argmax_lik_chunk(
+def argmax_likelihoods(
     rewards: FloatArray, members: BoolArray, chosen: IntArray, backend: str | None = None
 ) -> FloatArray:
     """Likelihoods for ``beta = +inf``: ``1/m`` over the ``m`` maximisers, else 0, ``(p, K)``."""
@@ -497,7 +442,7 @@ def _argmax_lik_chunk(
     return lik
 
 
-def _argmax_posterior(
+def normalise_argmax_likelihoods(
     lik: FloatArray, weights: FloatArray, offset: int, backend: str | None = None
 ) -> FloatArray:
     """Normalise ``lik · p_k`` per row; a row with no mass is an impossible observation."""

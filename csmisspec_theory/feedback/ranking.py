@@ -3,7 +3,7 @@ r"""Rankings (Plackett–Luce, top-m): the human lists its m best options in ord
 A top-m ranking ``(l_1, …, l_m)`` of ``C_H`` is read as m successive choices: stage ``j``
 chooses ``l_j`` from what is left, ``C_H \ {l_1…l_{j−1}}`` for the human and
 ``C_R \ {l_1…l_{j−1}}`` for the robot. The likelihood is the product over stages (Plackett–Luce),
-so the belief after a ranking is :func:`~csmisspec_theory.core.inference.posterior_sequence` of
+so the belief after a ranking is :func:`~csmisspec_theory.core.sequential.posterior_sequence` of
 the m stage observations; with ``m = 1`` a ranking is a comparison, exactly.
 
 Each stage is classified unchanged (Table 1) with the listed element as the human's choice; a
@@ -22,10 +22,11 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import BeliefBatch
 from csmisspec_theory.core.choices import MisspecificationClass
-from csmisspec_theory.core.inference import Observation, posterior_sequence
+from csmisspec_theory.core.inference import Observation
 from csmisspec_theory.core.masks import MaskClassification, classify_masks
 from csmisspec_theory.core.pipeline import ChoiceProblem, HumanModel, measure
 from csmisspec_theory.core.results import EvaluationBatch
+from csmisspec_theory.core.sequential import posterior_sequence
 from csmisspec_theory.errors import InvalidArgumentError, UndefinedMeasureError
 from csmisspec_theory.feedback.demonstration import EVALUATION_TOL
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback

@@ -10,7 +10,7 @@ from (explicit sets, or a robust model such as independent availability). Its ev
     \log \mathrm{BF}(H_1 : H_0) = \log \mathcal{E}(H_1) - \log \mathcal{E}(H_0),
 
 computed from per-observation log-likelihoods ``(N, K)`` summed in log space (the product of
-likelihoods of :func:`~csmisspec_theory.core.inference.posterior_sequence`).
+likelihoods of :func:`~csmisspec_theory.core.sequential.posterior_sequence`).
 
 The **posterior-predictive rank check** asks whether the observed choices rank as the
 hypothesis predicts: with ``ρ_k(c, C)`` the number of elements of ``C`` strictly better than

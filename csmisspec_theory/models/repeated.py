@@ -10,7 +10,7 @@ under the human's sets ``C_H``:
     B_R^{(n)}(θ) ∝ p(θ) \prod_{i \le n} P(c_i \mid θ, C_{R,i}), \qquad
     B_H^{(n)}(θ) ∝ p(θ) \prod_{i \le n} P(c_i \mid θ, C_{H,i}),
 
-each computed by :func:`~csmisspec_theory.core.inference.posterior_sequence` (the product of
+each computed by :func:`~csmisspec_theory.core.sequential.posterior_sequence` (the product of
 likelihoods, equal to ``n`` sequential updates). :func:`sequence_beliefs` gives both for every
 prefix ``n = 1..N``; :func:`sequence_measures` plans with them through the pipeline's
 :func:`~csmisspec_theory.core.pipeline.measure` (planning world: the first observation's).
@@ -31,10 +31,11 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import BeliefBatch, Prior
-from csmisspec_theory.core.inference import Observation, posterior_sequence, scaled_values
+from csmisspec_theory.core.inference import Observation, scaled_values
 from csmisspec_theory.core.masks import classify_masks
 from csmisspec_theory.core.pipeline import ChoiceProblem, measure
 from csmisspec_theory.core.results import EvaluationBatch
+from csmisspec_theory.core.sequential import posterior_prefixes, posterior_sequence
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.validation import (
     TIE_TOL,
@@ -115,6 +116,9 @@ def sequence_beliefs(
 ) -> tuple[BeliefBatch, BeliefBatch]:
     """``(B_H, B_R)`` after each prefix ``n = 1..N`` of the sequence, ``N`` rows each.
 
+    One pass over the sequence (:func:`~csmisspec_theory.core.sequential.posterior_prefixes`):
+    time ``O(N·K·n)``, so thousands of steps take well under a second.
+
     Examples:
         >>> import csmisspec_theory as cs
         >>> from csmisspec_theory.core.measures import ChoicePlanner
@@ -130,9 +134,7 @@ def sequence_beliefs(
     b = check_beta(beta)
     out = []
     for side in ("human", "robot"):
-        obs = [s.observation(side) for s in items]
-        rows = [posterior_sequence(obs[: n + 1], prior, b).probs for n in range(len(obs))]
-        out.append(BeliefBatch(np.stack(rows), prior.thetas))
+        out.append(posterior_prefixes([s.observation(side) for s in items], prior, b))
     return out[0], out[1]
 
 
