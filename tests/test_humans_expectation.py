@@ -249,6 +249,59 @@ def test_monte_carlo_lies_within_its_standard_error(world0: WorldSetup) -> None:
     np.testing.assert_array_equal(again.mean["regret"], mc.mean["regret"])
 
 
+def test_monte_carlo_is_the_mean_over_its_draws_one_by_one(small: WorldSetup) -> None:
+    """The estimate is the plain per-draw sample mean and standard error: draw each sample by
+    the documented inverse CDF (uniforms of ``rng.random((P, s))``), evaluate every undetected
+    draw as its own row, and average with plain Python floats."""
+    n = small.problem.size
+    h = np.ones((4, n), dtype=bool)
+    r = h.copy()
+    r[[1, 2, 3], [1, 2, 3]] = False  # the human's choice of that element is detected
+    human, robot, s = BoltzmannHuman(0.5), BoltzmannRobot(1.0), 30
+    mc = monte_carlo_evaluation(small.problem, r, h, human_model=human, robot_model=robot,
+                                rng=np.random.default_rng(9), samples=s)  # fmt: skip
+    probs = np.exp(human.log_probabilities(small.problem.true_values, r, h))
+    u = np.random.default_rng(9).random((4, s))
+    for i in range(4):
+        cdf = np.cumsum(probs[i])
+        last = max(j for j in range(n) if probs[i, j] > 0)
+        draws = [min(int((cdf <= x * cdf[-1]).sum()), last) for x in u[i]]
+        kept = [c for c in draws if r[i, c]]
+        assert mc.accepted[i] == len(kept)
+        assert mc.detection[i] == pytest.approx(1 - len(kept) / s, abs=1e-15)
+        rows = evaluate(small.problem, r[[i] * len(kept)], h[[i] * len(kept)],
+                        human_model=GivenChoices(tuple(kept)), robot_model=robot)  # fmt: skip
+        x = [float(v) for v in rows.regret]
+        mean = math.fsum(x) / len(x)
+        var = math.fsum((v - mean) ** 2 for v in x) / (len(x) - 1)
+        assert mc.mean["regret"][i] == pytest.approx(mean, rel=1e-12, abs=1e-12)
+        assert mc.stderr["regret"][i] == pytest.approx(math.sqrt(var / len(x)), rel=1e-9, abs=1e-12)
+
+
+def test_monte_carlo_memory_does_not_grow_with_samples_times_choices(
+    small: WorldSetup, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Issue 25: 200 tuples × 10⁶ samples ran out of memory (a (P, s, n) comparison and P · s
+    rows through the pipeline). Now the pipeline sees one row per drawn (tuple, choice) case."""
+    from csmisspec_theory.models import expectation
+
+    n = small.problem.size
+    r = np.ones((3, n), dtype=bool)
+    rows: list[int] = []
+
+    def counted(problem: ChoiceProblem, robot: np.ndarray, *args: object, **kw: object) -> object:
+        rows.append(len(robot))
+        return evaluate(problem, robot, *args, **kw)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(expectation, "evaluate", counted)
+    mc = monte_carlo_evaluation(small.problem, r, r, human_model=BoltzmannHuman(0.5),
+                                robot_model=BoltzmannRobot(1.0), rng=np.random.default_rng(0),
+                                samples=200_000)  # fmt: skip
+    assert len(rows) == 1
+    assert rows[0] <= 3 * n  # one row per drawn (tuple, choice), not 3 × 200,000
+    assert mc.accepted.tolist() == [200_000] * 3
+
+
 def test_certain_detection_is_an_undefined_measure(small: WorldSetup) -> None:
     r = np.array([[True, False, False, False, False]])
     h = np.array([[False, True, True, False, False]])

@@ -72,7 +72,7 @@ BoolArray = npt.NDArray[np.bool_]
 IntArray = npt.NDArray[np.intp]
 
 MAX_SAMPLES = 10**6
-"""The most draws per tuple :func:`monte_carlo_evaluation` takes (its memory is ``P · s · n``)."""
+"""The most draws per tuple :func:`monte_carlo_evaluation` takes (its time is ``P · s · log n``)."""
 
 MEASURES = ("entropy_change", "regret", "entropy_h", "entropy_r", "return_h", "return_r")
 """The per-row measures of an :class:`~csmisspec_theory.core.pipeline.EvaluationBatch` whose
@@ -338,6 +338,30 @@ class MonteCarloEvaluation:
     accepted: IntArray
 
 
+_DRAW_BLOCK = 2**20
+"""Uniform numbers drawn at once by :func:`monte_carlo_evaluation` (8 MiB)."""
+
+
+def _tally_draws(probs: FloatArray, rng: np.random.Generator, samples: int) -> IntArray:
+    """``(P, n)`` counts of ``samples`` inverse-CDF draws per tuple from ``probs`` ``(P, n)``.
+
+    The uniforms are those of ``rng.random((P, samples))``, drawn a block of rows at a time
+    (the same stream in ``O(samples)`` memory); a draw is the number of CDF entries at or
+    below its uniform, capped at the last choice with positive probability.
+    """
+    count, n = probs.shape
+    cdf = np.cumsum(probs, axis=1)
+    last = n - 1 - np.argmax(probs[:, ::-1] > 0, axis=1)
+    tally = np.zeros((count, n), dtype=np.int64)
+    block = max(1, _DRAW_BLOCK // samples)
+    for lo in range(0, count, block):
+        u = rng.random((min(block, count - lo), samples)) * cdf[lo : lo + block, -1:]
+        for j, row in enumerate(u, start=lo):
+            draws = np.minimum(np.searchsorted(cdf[j], row, side="right"), last[j])
+            tally[j] = np.bincount(draws, minlength=n)
+    return tally
+
+
 def monte_carlo_evaluation(
     problem: ChoiceProblem,
     robot: npt.ArrayLike,
@@ -352,8 +376,10 @@ def monte_carlo_evaluation(
 ) -> MonteCarloEvaluation:
     """Estimate :func:`expected_evaluation` by sampling the human's choice ``samples`` times.
 
-    Each draw is an inverse-CDF sample from the choice distribution with ``rng``; the undetected
-    draws of all tuples go through one :func:`~csmisspec_theory.core.pipeline.evaluate` call.
+    Each draw is an inverse-CDF sample from the choice distribution with ``rng``; the distinct
+    undetected (tuple, choice) cases of all tuples go through one
+    :func:`~csmisspec_theory.core.pipeline.evaluate` call, each weighted by its number of draws.
+    Time ``O(P · s · log n)``, memory ``O(P · n + s)``: 200 tuples × 10⁶ samples take seconds.
 
     Raises:
         InvalidArgumentError: For fewer than 2 samples, or a tuple with fewer than 2 undetected
@@ -367,28 +393,23 @@ def monte_carlo_evaluation(
     s = check_size(samples, "samples", low=2, limit=MAX_SAMPLES)
     with np.errstate(under="ignore"):
         probs = np.exp(_log_probs(human_model, p, r, h))
-    count, n = h.shape
-    cdf = np.cumsum(probs, axis=1)  # (P, n)
-    u = g.random((count, s)) * cdf[:, -1:]
-    draws = (cdf[:, None, :] <= u[:, :, None]).sum(axis=2)  # (P, s)
-    last = n - 1 - np.argmax(probs[:, ::-1] > 0, axis=1)
-    draws = np.minimum(draws, last[:, None])
-    tuples = np.repeat(np.arange(count), s)
-    choice = draws.reshape(-1).astype(np.intp)
-    ok = r[tuples, choice]
-    accepted = np.bincount(tuples[ok], minlength=count).astype(np.intp)
+    count = h.shape[0]
+    tally = np.where(r, _tally_draws(probs, g, s), 0)  # (P, n) undetected draws of each choice
+    accepted = tally.sum(axis=1).astype(np.intp)
     if bool((accepted < 2).any()):
         bad = int(np.flatnonzero(accepted < 2)[0])
         raise InvalidArgumentError(
             f"pairs[{bad}] has {int(accepted[bad])} undetected draws of {s}; draw more samples"
         )
-
-    given: HumanModel = GivenChoices(tuple(int(c) for c in choice[ok]))
+    # A draw's measures depend only on its (tuple, choice) case: evaluate each drawn case once
+    # and weight it by how often it was drawn (at most P · n rows, however many samples).
+    idx, chosen = np.nonzero(tally)
+    weight = tally[idx, chosen].astype(np.float64)
     rows = evaluate(
         p,
-        r[tuples[ok]],
-        h[tuples[ok]],
-        human_model=given,
+        r[idx],
+        h[idx],
+        human_model=GivenChoices(tuple(chosen.tolist())),
         robot_model=robot_model,
         reference_model=reference_model,
         tol=check_tol(tol),
@@ -396,11 +417,10 @@ def monte_carlo_evaluation(
     )
     mean: dict[str, FloatArray] = {}
     stderr: dict[str, FloatArray] = {}
-    idx = tuples[ok]
     for name in MEASURES:
         x = np.asarray(getattr(rows, name), dtype=np.float64)
-        m = np.bincount(idx, x, minlength=count) / accepted
-        var = np.bincount(idx, (x - m[idx]) ** 2, minlength=count) / (accepted - 1)
+        m = np.bincount(idx, weight * x, minlength=count) / accepted
+        var = np.bincount(idx, weight * (x - m[idx]) ** 2, minlength=count) / (accepted - 1)
         mean[name], stderr[name] = m, np.sqrt(var / accepted)
     detection: FloatArray = 1.0 - accepted / s
     return MonteCarloEvaluation(s, detection, mean, stderr, accepted)
