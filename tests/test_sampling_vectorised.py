@@ -17,7 +17,14 @@ import numpy as np
 import pytest
 
 from csmisspec_theory.core.choices import MisspecificationClass
-from csmisspec_theory.core.sampling import _draw_batch, _draw_one, sample_tuples
+from csmisspec_theory.core.sampling import (
+    MAX_SEQUENTIAL_TUPLES,
+    MAX_TUPLES,
+    _draw_batch,
+    _draw_one,
+    sample_tuples,
+)
+from csmisspec_theory.errors import InvalidArgumentError
 
 GROUPS = {"1": ("I", "H"), "2": ("I", "R"), "3": ("I", "R", "H")}
 NEEDS = {"1": ("H",), "2": ("R",), "3": ("R", "H")}
@@ -128,3 +135,33 @@ def test_unknown_method_is_refused() -> None:
 
     with pytest.raises(InvalidArgumentError, match="method"):
         sample_tuples([1.0, 0.0], "A1", 1, np.random.default_rng(0), method="fast")  # type: ignore[arg-type]
+
+
+def test_vectorised_tuples_are_the_members_of_each_drawn_mask() -> None:
+    """Each kept row of a batch becomes (sorted members of C_R, sorted members of C_H), read
+    here from the masks one row at a time with plain Python."""
+    v = np.arange(12.0)
+    rng = np.random.default_rng(4)
+    robot, human, kept = _draw_batch(MisspecificationClass.A3, v, rng, 1e-9, 12, 300)
+    expected = [
+        (tuple(i for i in range(12) if robot[p, i]), tuple(i for i in range(12) if human[p, i]))
+        for p in range(300)
+        if kept[p]
+    ]
+    distinct = list(dict.fromkeys(expected))
+    # sample_tuples draws batches of 2 · size + 16 = 300 rows for size = 142.
+    again = sample_tuples(v, "A3", 142, np.random.default_rng(4), method="vectorised")
+    k = min(142, len(distinct))
+    assert k > 50
+    assert again[:k] == distinct[:k]
+
+
+@pytest.mark.parametrize(
+    ("method", "limit"), [("sequential", MAX_SEQUENTIAL_TUPLES), ("vectorised", MAX_TUPLES)]
+)
+def test_a_size_over_the_methods_limit_is_refused_before_any_work(method: str, limit: int) -> None:
+    rng = np.random.default_rng(0)
+    state = rng.bit_generator.state
+    with pytest.raises(InvalidArgumentError, match=f"limit of {limit:,} tuples"):
+        sample_tuples(np.arange(20.0), "A3", limit + 1, rng, method=method)  # type: ignore[arg-type]
+    assert rng.bit_generator.state == state  # nothing was drawn

@@ -38,6 +38,8 @@ from csmisspec_theory.errors import ImpossibleRequestError, InvalidArgumentError
 from csmisspec_theory.validation import as_sequence, float_array, is_real
 
 __all__ = [
+    "MAX_SEQUENTIAL_TUPLES",
+    "MAX_TUPLES",
     "IndexPair",
     "enumerate_pairs",
     "sample_class_tuples",
@@ -53,6 +55,18 @@ _GROUPS = {"1": ("I", "H"), "2": ("I", "R"), "3": ("I", "R", "H")}
 _NEEDS = {"1": ("H",), "2": ("R",), "3": ("R", "H")}
 _MAX_FAILURES = 2000
 _MAX_BATCH = 2**15
+
+MAX_SEQUENTIAL_TUPLES = 20_000
+"""The most tuples :func:`sample_tuples` draws one at a time (``method="sequential"``).
+
+A sequential draw costs about 0.4 ms in Python (20 choices, 2 cores), so the limit is about
+8 s of work; ``method="vectorised"`` draws from the same distribution about 40 times faster."""
+
+_SECONDS_PER_TUPLE = {"sequential": 4e-4, "vectorised": 7e-6}
+
+MAX_TUPLES = 10**6
+"""The most tuples :func:`sample_tuples` draws in one call with ``method="vectorised"`` (a few
+seconds and a few hundred MB of index tuples; draw larger samples in batches with ``exclude``)."""
 
 
 def swap(pair: IndexPair) -> IndexPair:
@@ -204,10 +218,6 @@ def _draw_batch(
     return both | robot_only, both | human_only, kept
 
 
-def _index_pair(robot: npt.NDArray[np.bool_], human: npt.NDArray[np.bool_]) -> IndexPair:
-    return tuple(np.flatnonzero(robot).tolist()), tuple(np.flatnonzero(human).tolist())
-
-
 def sample_tuples(
     values: npt.ArrayLike,
     code: MisspecificationClass | str,
@@ -243,7 +253,9 @@ def sample_tuples(
     Raises:
         ImpossibleRequestError: When the master set cannot supply the request; the message says
             why (too few choices, no strictly better choice, or fewer distinct tuples exist).
-        InvalidArgumentError: For a bad class, size, tolerance or ``max_union``.
+        InvalidArgumentError: For a bad class, size, tolerance or ``max_union``, or a size
+            over :data:`MAX_SEQUENTIAL_TUPLES` (sequential) or :data:`MAX_TUPLES` (vectorised),
+            refused before any work.
 
     Examples:
         >>> rng = np.random.default_rng(0)
@@ -257,6 +269,7 @@ def sample_tuples(
         raise InvalidTypeError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
     if isinstance(size, bool) or not isinstance(size, int | np.integer) or size < 0:
         raise InvalidArgumentError(f"size must be a non-negative integer, got {size!r}")
+    size = int(size)
     if not is_real(tol):
         raise InvalidTypeError(f"tol must be a real number, got {tol!r}")
     tol = float(tol)
@@ -269,6 +282,17 @@ def sample_tuples(
     if not isinstance(method, str) or method not in ("sequential", "vectorised"):
         raise InvalidArgumentError(
             f"method must be 'sequential' or 'vectorised', got {method!r:.40}"
+        )
+    limit = MAX_SEQUENTIAL_TUPLES if method == "sequential" else MAX_TUPLES
+    if size > limit:
+        hint = (
+            "use method='vectorised' (the same distribution, about 40 times faster)"
+            if method == "sequential"
+            else "draw in batches, passing the earlier tuples as exclude"
+        )
+        raise InvalidArgumentError(
+            f"size = {size:,} is over the limit of {limit:,} tuples for method={method!r} "
+            f"(about {_SECONDS_PER_TUPLE[method] * size:,.0f} s of work at 20 choices); {hint}"
         )
     if symmetric and (m is not M.A3 or size % 2):
         raise InvalidArgumentError(
@@ -301,8 +325,21 @@ def _vectorised_draws(
     batch = min(max(64, 2 * size + 16), _MAX_BATCH)
     while True:
         robot, human, kept = _draw_batch(m, v, rng, tol, cap, batch)
-        for i in range(batch):
-            yield _index_pair(robot[i], human[i]) if kept[i] else None
+        pairs = zip(_index_rows(robot), _index_rows(human), strict=True)
+        for pair, keep in zip(pairs, kept.tolist(), strict=True):
+            yield pair if keep else None
+
+
+def _index_rows(masks: npt.NDArray[np.bool_]) -> list[tuple[int, ...]]:
+    """Each row's member indices as a tuple, in increasing order (one ``nonzero`` per batch)."""
+    flat = np.nonzero(masks)[1].tolist()
+    ends = np.cumsum(masks.sum(axis=1)).tolist()
+    out: list[tuple[int, ...]] = []
+    start = 0
+    for end in ends:
+        out.append(tuple(flat[start:end]))
+        start = end
+    return out
 
 
 def _distinct(
