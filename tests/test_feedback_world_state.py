@@ -153,3 +153,47 @@ def test_bad_input() -> None:
     with pytest.raises(UndefinedMeasureError, match="DETECTABLE"):
         evaluate_world_state(world, PRIOR, THETA_STAR, t_robot=1, t_human=3)
     assert math.isfinite(THETA_STAR[0])
+
+
+def _predecessor_best(world: Gridworld, t: int, thetas: np.ndarray) -> np.ndarray:
+    """The best-return DP over each cell's predecessor list (the graph's edges), move by move."""
+    from csmisspec_theory.feedback.correction import pred_table
+
+    table = pred_table(world)  # distinct predecessors, padded with a column of -inf
+    goal, start = world.state_index(world.goal), world.state_index(world.start)
+    reward = thetas @ world.features.reshape(-1, 3).T
+    m, n = thetas.shape[0], world.n_states
+    alive = np.full((m, n + 1), -np.inf)
+    alive[:, start] = 0.0
+    at_goal = np.full(m, -np.inf)
+    for _ in range(t):
+        nxt = alive[:, table].max(axis=2) + reward
+        at_goal = np.maximum(at_goal, nxt[:, goal])
+        nxt[:, goal] = -np.inf
+        alive = np.concatenate([nxt, np.full((m, 1), -np.inf)], axis=1)
+    alive = alive[:, :n]
+    alive[:, goal] = at_goal
+    return alive
+
+
+@pytest.mark.parametrize(
+    ("shape", "start", "goal", "t"),
+    [
+        ((30, 30), (0, 0), (29, 29), 45),
+        ((9, 40), (4, 20), (0, 0), 30),
+        ((1, 12), (0, 5), (0, 0), 9),
+    ],
+)
+def test_values_equal_the_predecessor_list_dp_on_larger_grids(
+    shape: tuple[int, int], start: tuple[int, int], goal: tuple[int, int], t: int
+) -> None:
+    """The shifted-view DP (fast on 200 × 200 grids, issue 25) takes its maximum over exactly
+    the graph's predecessors, so it matches the predecessor-list DP: reachable cells and values,
+    while the reachable box grows and after it covers the grid."""
+    rng = np.random.default_rng(1)
+    world = Gridworld(rng.random(shape), start=start, goal=goal)
+    thetas = np.vstack([PRIOR.thetas, rng.normal(size=(3, 3))])
+    ref = _predecessor_best(world, t, thetas)
+    reach = np.isfinite(ref[0])
+    assert reachable_cells(world, t) == [world.cell(int(s)) for s in np.flatnonzero(reach)]
+    np.testing.assert_allclose(cell_values(world, t, thetas), ref[:, reach], rtol=1e-12, atol=0)

@@ -26,7 +26,6 @@ from csmisspec_theory.core.inference import posterior_values_batch
 from csmisspec_theory.core.pipeline import ChoiceProblem, evaluate
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.feedback.correction import pred_table
 from csmisspec_theory.feedback.demonstration import EVALUATION_TOL
 from csmisspec_theory.feedback.registry import FeedbackType, register_feedback
 from csmisspec_theory.models import BoltzmannRobot, OptimalHuman
@@ -57,7 +56,8 @@ BoolArray = npt.NDArray[np.bool_]
 IntArray = npt.NDArray[np.intp]
 
 MAX_MOVES = 100_000
-"""The most moves ``T`` of a world-state episode: the DP costs ``O(T · S · 9 · K)``."""
+"""The most moves ``T`` of a world-state episode: the DP costs ``O(T · S · K)`` (five array
+passes a move)."""
 
 
 def _moves(world: object, moves: object, name: str = "moves") -> tuple[Gridworld, int]:
@@ -71,22 +71,43 @@ def _moves(world: object, moves: object, name: str = "moves") -> tuple[Gridworld
 
 
 def _best(world: Gridworld, moves: int, thetas: FloatArray) -> FloatArray:
-    """``(M, S)`` best return of a ``moves``-move episode ending at each cell (``−inf``: none)."""
-    table = pred_table(world)  # distinct predecessors, padded with a column of -inf
-    goal, start = world.state_index(world.goal), world.state_index(world.start)
-    reward = linear_rewards(thetas, world.features.reshape(-1, 3))  # (M, S)
-    m, n = thetas.shape[0], world.n_states
-    alive = np.full((m, n + 1), -np.inf)
-    alive[:, start] = 0.0
+    """``(M, S)`` best return of a ``moves``-move episode ending at each cell (``−inf``: none).
+
+    One step is ``best'(s) = max over the predecessors p of s of best(p), plus θ·φ(s)``. On the
+    grid the predecessors of ``s`` are its eight neighbours, and ``s`` itself when it lies on
+    the border (a move off the grid stays in place), so the maximum is taken over shifted
+    views of the ``(H, W, M)`` table (a 3 × 3 neighbourhood without its centre, as a row pass
+    and a column pass): the same numbers as the maximum over the predecessor list, exactly.
+    """
+    rows, cols = world.shape
+    m = thetas.shape[0]
+    reward = linear_rewards(thetas, world.features.reshape(-1, 3)).T.reshape(rows, cols, m)
+    (sr, sc), (gr, gc) = world.start, world.goal
+    border = np.ones((rows, cols), dtype=bool)
+    border[1:-1, 1:-1] = False
+    alive = np.full((rows + 2, cols + 2, m), -np.inf)  # padded with a frame of -inf
+    alive[sr + 1, sc + 1] = 0.0
     at_goal = np.full(m, -np.inf)
-    for _ in range(moves):
-        nxt = alive[:, table].max(axis=2) + reward
-        at_goal = np.maximum(at_goal, nxt[:, goal])
-        nxt[:, goal] = -np.inf  # an episode that entered the goal has ended
-        alive = np.concatenate([nxt, np.full((m, 1), -np.inf)], axis=1)
-    alive = alive[:, :n]
-    alive[:, goal] = at_goal
-    return alive
+    for t in range(1, moves + 1):
+        # After t moves only the box of Chebyshev radius t around the start can be reached;
+        # every cell outside it stays -inf, as the full table's would.
+        r0, r1 = max(0, sr - t), min(rows - 1, sr + t)
+        c0, c1 = max(0, sc - t), min(cols - 1, sc + t)
+        a = alive[r0 : r1 + 3, c0 : c1 + 3]  # the box with a one-cell frame
+        side = np.maximum(a[:, :-2], a[:, 2:])  # the left and right neighbours
+        row3 = np.maximum(side, a[:, 1:-1])  # left, centre and right
+        nxt = np.maximum(row3[:-2], row3[2:])  # the rows above and below
+        np.maximum(nxt, side[1:-1], out=nxt)  # left and right on the same row
+        edge = border[r0 : r1 + 1, c0 : c1 + 1]
+        nxt[edge] = np.maximum(nxt[edge], a[1:-1, 1:-1][edge])  # a border cell's self-loop
+        np.add(nxt, reward[r0 : r1 + 1, c0 : c1 + 1], out=nxt)
+        if r0 <= gr <= r1 and c0 <= gc <= c1:
+            at_goal = np.maximum(at_goal, nxt[gr - r0, gc - c0])
+            nxt[gr - r0, gc - c0] = -np.inf  # an episode that entered the goal has ended
+        alive[r0 + 1 : r1 + 2, c0 + 1 : c1 + 2] = nxt
+    best = alive[1:-1, 1:-1].reshape(rows * cols, m).T.copy()
+    best[:, world.state_index(world.goal)] = at_goal
+    return best
 
 
 def reachable_cells(world: Gridworld, moves: int) -> list[Cell]:
@@ -186,7 +207,8 @@ def world_state_problem(
         raise InvalidTypeError("prior must be a Prior over (w_lava, w_goal, w_alive)")
     t_star = check_thetas(theta_star, "theta_star", single=True)
     grid = np.vstack([prior.thetas, t_star])
-    best_r, best_h = _best(w, t_r, grid), _best(w, t_h, grid)
+    best_r = _best(w, t_r, grid)
+    best_h = best_r if t_h == t_r else _best(w, t_h, grid)
     in_r, in_h = np.isfinite(best_r[0]), np.isfinite(best_h[0])
     cols = np.flatnonzero(in_r | in_h)
     true = np.where(
