@@ -8,6 +8,7 @@ actions), bit for bit, for both backends, so the rollout and its tie rule see th
 from __future__ import annotations
 
 import importlib.util
+from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
@@ -113,3 +114,38 @@ def test_sizes_at_their_limit_are_accepted() -> None:
 def test_generate_lava_shares_the_gridworlds_cell_limit() -> None:
     with pytest.raises(cs.InvalidArgumentError, match=f"{MAX_CELLS:,}"):
         cs.generate_lava((10**20, 1), rng=np.random.default_rng(0))
+
+
+def test_a_master_set_over_its_planning_limit_is_refused_naming_k_and_the_limit(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Issue 25: K = 200,000 on a paper world planned for 38 s. The estimate (K × horizon ×
+    cells at the backend's rate) refuses it before any DP runs."""
+    from csmisspec_theory.worlds.gridworld import planning
+
+    def no_dp(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the DP ran before the refusal")
+
+    monkeypatch.setattr(planning.GridworldPlanner, "solve", no_dp)
+    world = cs.Gridworld(np.zeros((20, 20)), horizon=35)
+    with pytest.raises(cs.InvalidArgumentError, match=r"K = 200,000.*the limit is 12 s"):
+        cs.master_choice_set(world, cs.circle_prior(200_000))
+    # 200,000 × 35 × 400 cell-updates at 5.7 ns (numpy) ≈ 16 s; a tenth of the work passes the
+    # check (and reaches the DP, stubbed out here).
+    with pytest.raises(AssertionError, match="the DP ran"):
+        cs.master_choice_set(world, cs.circle_prior(20_000))
+
+
+def test_reproduce_with_a_million_prior_points_is_refused_in_one_line(tmp_path: Path) -> None:
+    click = pytest.importorskip("click.testing")
+    from csmisspec_theory.cli import main
+
+    out = tmp_path / "out"
+    result = click.CliRunner().invoke(
+        main, ["reproduce", "--smoke", "--no-figures", "--k", "1000000", "--out", str(out)]
+    )
+    assert result.exit_code == 1, result.output
+    assert "K = 1,000,000" in result.output
+    assert "limit" in result.output
+    assert "Traceback" not in result.output
+    assert not out.exists()

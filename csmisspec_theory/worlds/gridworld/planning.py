@@ -35,6 +35,7 @@ __all__ = [
     "DEFAULT_CHUNK_BYTES",
     "DP_BACKENDS",
     "MASTER_SET_TOL",
+    "MAX_MASTER_SET_SECONDS",
     "GridworldPlanner",
     "default_backend",
     "master_choice_set",
@@ -409,6 +410,32 @@ def optimal_values(
     return planner_for(world, chunk_size=chunk_size).values(thetas)
 
 
+MAX_MASTER_SET_SECONDS = 12.0
+"""The longest :func:`master_choice_set` is allowed to plan, by its estimate (seconds).
+
+The estimate is ``K × horizon × H·W`` DP cell-updates at the backend's measured rate
+(:data:`_SECONDS_PER_UPDATE`: about 80 µs a parameter on a 20 × 20 world of horizon 35 with
+numpy, 10 µs with numba, 2 cores). It is an upper bound: the DP may stop early when its values
+become stationary. ``K = 200,000`` on a paper world (about 16 s with numpy) is refused before
+any planning, with the limit and the way out named."""
+
+_SECONDS_PER_UPDATE = {"numpy": 5.7e-9, "numba": 7e-10}
+
+
+def _check_master_work(world: Gridworld, k: int, backend: str) -> None:
+    updates = k * world.horizon * world.n_states
+    seconds = updates * _SECONDS_PER_UPDATE.get(backend, _SECONDS_PER_UPDATE["numpy"])
+    if seconds > MAX_MASTER_SET_SECONDS:
+        faster = " or the numba backend (CSMISSPEC_DP_BACKEND=numba)" if backend != "numba" else ""
+        raise InvalidArgumentError(
+            f"the master set of K = {k:,} parameters plans K × horizon × cells = {k:,} × "
+            f"{world.horizon} × {world.n_states:,} = {updates:.2g} DP cell-updates, about "
+            f"{seconds:,.0f} s with the {backend} backend; the limit is "
+            f"{MAX_MASTER_SET_SECONDS:g} s (MAX_MASTER_SET_SECONDS): use a smaller K, a "
+            f"shorter horizon or a smaller grid{faster}"
+        )
+
+
 def master_choice_set(
     world: Gridworld, prior: Prior, *, chunk_size: int | None = None
 ) -> list[Trajectory]:
@@ -430,7 +457,9 @@ def master_choice_set(
     Raises:
         InvalidTypeError: For a world that is not a :class:`Gridworld` or a prior that is
             not a :class:`~csmisspec_theory.core.inference.Prior`.
-        InvalidArgumentError: For a prior whose dimension is not 3.
+        InvalidArgumentError: For a prior whose dimension is not 3, or one so large that the
+            planning would take more than :data:`MAX_MASTER_SET_SECONDS` by its estimate
+            (refused before any planning; the message names K, the estimate and the limit).
 
     Examples:
         >>> from csmisspec_theory.worlds.gridworld import circle_prior
@@ -445,6 +474,7 @@ def master_choice_set(
         raise InvalidArgumentError(
             f"prior parameters must have dimension 3 (w_lava, w_goal, w_alive), got {prior.dim}"
         )
+    _check_master_work(w, prior.k, planner_for(w, chunk_size=chunk_size).backend)
     kept: list[Trajectory] = []
     kept_feats = np.empty((0, 3), dtype=np.float64)
     for traj in optimal_trajectories(w, prior.thetas, chunk_size=chunk_size):
