@@ -274,6 +274,7 @@ def test_symmetrized_sampler_must_return_a_pair() -> None:
 
 
 def test_dp_too_large_for_memory_is_a_clear_error() -> None:
-    world = cs.Gridworld(np.zeros((20, 20)), horizon=10**7)
+    # (horizon + 1) × cells × 8 bytes = 100,001 × 10,000 × 8 ≈ 7.5 GiB, over the 4 GiB limit.
+    world = cs.Gridworld(np.zeros((100, 100)), horizon=100_000)
     with pytest.raises(cs.InvalidArgumentError, match="GiB"):
         cs.optimal_trajectory(world, [0.0, 0.0, -1.0])

@@ -74,10 +74,10 @@ def test_the_early_stop_gives_the_full_recursions_tables_bit_for_bit(
     assert np.array_equal(value, v_ref)
 
 
-def test_a_horizon_of_a_million_on_a_1_by_2_grid_is_one_step() -> None:
+def test_the_longest_horizon_on_a_1_by_2_grid_is_one_step() -> None:
     """On a 1 × 2 grid with a positive goal reward the optimum is the one move E (by hand:
-    features (lava 0, goal 1, alive 1)); the DP stops after two backups instead of 10⁶."""
-    world = cs.Gridworld(np.zeros((1, 2)), horizon=10**6)
+    features (lava 0, goal 1, alive 1)); the DP stops after two backups instead of 10⁵."""
+    world = cs.Gridworld(np.zeros((1, 2)), horizon=MAX_HORIZON)
     traj = cs.optimal_trajectory(world, [0.0, 1.0, -1.0])
     assert traj.cells == ((0, 0), (0, 1))
     assert traj.features.tolist() == [0.0, 1.0, 1.0]
@@ -97,6 +97,7 @@ def test_a_horizon_of_a_million_on_a_1_by_2_grid_is_one_step() -> None:
         ),
         (lambda: cs.Gridworld(np.zeros((1000, 1000))), f"{MAX_CELLS:,}"),
         (lambda: cs.Gridworld(np.zeros((1, 2)), horizon=MAX_HORIZON + 1), f"{MAX_HORIZON:,}"),
+        (lambda: cs.Gridworld(np.zeros((1, 2)), horizon=10**6), f"{MAX_HORIZON:,}"),
     ],
 )
 def test_sizes_over_their_limit_are_refused_naming_the_limit(call: object, limit: str) -> None:

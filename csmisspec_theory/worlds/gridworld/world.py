@@ -70,9 +70,14 @@ MAX_CELLS = 40_000
 definition of the dynamics), successor table and DP tables grow with the cells: 200 × 200
 builds in about 3 s on one core, 500 × 500 in about 25 s."""
 
-MAX_HORIZON = 10**7
-"""The longest horizon a :class:`Gridworld` accepts. The DP stops early once its values are
-stationary, but a trajectory that never reaches the goal has ``horizon`` moves."""
+MAX_HORIZON = 100_000
+"""The longest horizon a :class:`Gridworld` accepts (as world state's ``MAX_MOVES``).
+
+The DP stops early once its values are stationary, but when they never are (a positive living
+reward) it runs ``horizon`` backups, each a few numpy calls, and a trajectory that never
+reaches the goal has ``horizon`` moves: at 10⁵ that is about 5 s of work even on a 1 × 2 grid
+(measured on 2 cores), at 10⁶ it was 110 s, so longer horizons are refused when the world is
+built."""
 
 
 def validate_lava(lava: object, name: str = "lava") -> npt.NDArray[np.float64]:
