@@ -351,6 +351,10 @@ TARGETS: dict[str, Target] = {
         cs.posterior_sequence,
         lambda c: ([[cs.Observation.linear(c["features"], 0, c["prior"])], c["prior"], 1.0], {}),
     ),
+    "posterior_prefixes": (
+        cs.posterior_prefixes,
+        lambda c: ([[cs.Observation.linear(c["features"], 0, c["prior"])], c["prior"], 1.0], {}),
+    ),
     "evaluate_pair": (
         cs.evaluate_pair,
         lambda c: ([c["world"], c["master"], c["master"], c["theta_star"], c["prior"], 1.0], {}),
