@@ -111,6 +111,13 @@ class ChoiceProblem:
             :class:`~csmisspec_theory.core.measures.BeliefPlanner` that plans from beliefs).
         elements: The master elements themselves (trajectories, …), for per-tuple objects;
             ``None`` when only arrays are wanted.
+
+    Raises:
+        InvalidTypeError: For a prior that is not a :class:`Prior`, a planner with neither a
+            ``plan`` nor a ``plan_beliefs`` method, or elements that are not an ordered
+            collection.
+        InvalidArgumentError: For values, true values or ``θ*`` of mismatched shapes or with
+            non-finite entries, or elements of another length than the master set.
     """
 
     values: FloatArray
@@ -123,6 +130,8 @@ class ChoiceProblem:
     def __post_init__(self) -> None:
         if not isinstance(self.prior, Prior):
             raise InvalidTypeError(f"prior must be a Prior, got {type(self.prior).__name__}")
+        if not callable(getattr(self.planner, "plan_beliefs", None)):
+            check_method(self.planner, "planner", "plan")
         u = float_array(self.values, "values", 2)
         v = float_array(self.true_values, "true_values", 1)
         t = float_array(self.theta_star, "theta_star", 1)
