@@ -543,6 +543,35 @@ def test_bad_lava_files_are_package_errors(tmp_path: Path, name: str, content: b
     assert isinstance(outcome(cs.load_lava, path), CsMisspecError)
 
 
+@pytest.mark.parametrize("suffix", [".csv", ".npy"])
+def test_a_lava_file_linked_to_dev_zero_is_refused_after_a_bounded_read(
+    tmp_path: Path, suffix: str
+) -> None:
+    """Issue 25: load_lava read a link to /dev/zero without end. It reads at most
+    MAX_LAVA_FILE_BYTES + 1 bytes and refuses the file, naming it and the limit."""
+    if not Path("/dev/zero").exists():
+        pytest.skip("no /dev/zero")
+    link = tmp_path / f"zero{suffix}"
+    link.symlink_to("/dev/zero")
+    error = outcome(cs.load_lava, link)
+    assert isinstance(error, CsMisspecError)
+    assert "16 MiB" in str(error)
+    assert str(link) in str(error)
+
+
+def test_a_lava_file_over_the_limit_is_refused_and_one_at_it_is_read(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from csmisspec_theory.worlds.gridworld import lava
+
+    path = tmp_path / "grid.csv"
+    path.write_bytes(b"0.5,0.25\n")  # 9 bytes
+    monkeypatch.setattr(lava, "MAX_LAVA_FILE_BYTES", 9)
+    assert cs.load_lava(path).tolist() == [[0.5, 0.25]]
+    monkeypatch.setattr(lava, "MAX_LAVA_FILE_BYTES", 8)
+    assert isinstance(outcome(cs.load_lava, path), CsMisspecError)
+
+
 def test_save_lava_onto_a_directory_or_into_a_missing_folder_is_a_package_error(
     tmp_path: Path,
 ) -> None:

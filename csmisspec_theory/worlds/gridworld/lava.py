@@ -225,8 +225,9 @@ def _read_bounded(path: str | os.PathLike[str], name: str) -> bytes:
         raise InvalidArgumentError(f"{name} cannot be read: {describe_os_error(exc)}") from None
     if len(raw) > MAX_LAVA_FILE_BYTES:
         raise InvalidArgumentError(
-            f"{name} is larger than the limit of {MAX_LAVA_FILE_BYTES // 2**20} MiB for a lava "
-            f"grid (at most {MAX_CELLS:,} cells); is it the right file?"
+            f"{name} is larger than the limit of {MAX_LAVA_FILE_BYTES:,} bytes "
+            f"({MAX_LAVA_FILE_BYTES / 2**20:g} MiB) for a lava grid of at most {MAX_CELLS:,} "
+            "cells; is it the right file?"
         )
     return raw
 
