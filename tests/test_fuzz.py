@@ -500,6 +500,9 @@ def _samples() -> dict[str, Callable[[], Any]]:
         ),
         "evaluate keep_probs=[]": lambda: _evaluate(keep_probs=np.array([])),
         "evaluate keep_probs='no'": lambda: _evaluate(keep_probs="no"),
+        "sample_class_tuples per_class=10**200": lambda: cs.sample_class_tuples(
+            [0.0, 1.0, 2.0], rng, per_class=10**200
+        ),
         "GivenChoices(2**63)": lambda: cs.GivenChoices(2**63).choose(
             np.zeros(2), np.ones((1, 2), bool), np.ones((1, 2), bool)
         ),

@@ -62,7 +62,7 @@ MAX_SEQUENTIAL_TUPLES = 20_000
 A sequential draw costs about 0.4 ms in Python (20 choices, 2 cores), so the limit is about
 8 s of work; ``method="vectorised"`` draws from the same distribution about 40 times faster."""
 
-_SECONDS_PER_TUPLE = {"sequential": 4e-4, "vectorised": 7e-6}
+_MICROSECONDS_PER_TUPLE = {"sequential": 400, "vectorised": 7}
 
 MAX_TUPLES = 10**6
 """The most tuples :func:`sample_tuples` draws in one call with ``method="vectorised"`` (a few
@@ -290,9 +290,12 @@ def sample_tuples(
             if method == "sequential"
             else "draw in batches, passing the earlier tuples as exclude"
         )
+        seconds = size * _MICROSECONDS_PER_TUPLE[method] // 10**6  # exact for any int size
+        about = f"about {seconds:,} s" if seconds < 10**7 else "months"
+        shown = f"{size:,}" if size < 10**15 else f"a {len(str(size))}-digit number"
         raise InvalidArgumentError(
-            f"size = {size:,} is over the limit of {limit:,} tuples for method={method!r} "
-            f"(about {_SECONDS_PER_TUPLE[method] * size:,.0f} s of work at 20 choices); {hint}"
+            f"size = {shown} is over the limit of {limit:,} tuples for method={method!r} "
+            f"({about} of work at 20 choices); {hint}"
         )
     if symmetric and (m is not M.A3 or size % 2):
         raise InvalidArgumentError(
