@@ -131,8 +131,10 @@ def posterior_prefixes(
         A :class:`~csmisspec_theory.core.beliefs.BeliefBatch` of ``m`` rows.
 
     Raises:
-        As :func:`posterior_sequence`; with ``beta = inf`` the message names the first prefix
-        that no parameter explains.
+        InvalidTypeError: As :func:`posterior_sequence`.
+        InvalidArgumentError: As :func:`posterior_sequence`.
+        ImpossibleObservationError: With ``beta = inf``, naming the first prefix that no
+            parameter with prior mass explains.
 
     Examples:
         >>> prior = Prior([[1.0], [-1.0]])
