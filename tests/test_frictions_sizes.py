@@ -8,6 +8,7 @@ actions), bit for bit, for both backends, so the rollout and its tie rule see th
 from __future__ import annotations
 
 import importlib.util
+from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
@@ -73,10 +74,10 @@ def test_the_early_stop_gives_the_full_recursions_tables_bit_for_bit(
     assert np.array_equal(value, v_ref)
 
 
-def test_a_horizon_of_a_million_on_a_1_by_2_grid_is_one_step() -> None:
+def test_the_longest_horizon_on_a_1_by_2_grid_is_one_step() -> None:
     """On a 1 × 2 grid with a positive goal reward the optimum is the one move E (by hand:
-    features (lava 0, goal 1, alive 1)); the DP stops after two backups instead of 10⁶."""
-    world = cs.Gridworld(np.zeros((1, 2)), horizon=10**6)
+    features (lava 0, goal 1, alive 1)); the DP stops after two backups instead of 10⁵."""
+    world = cs.Gridworld(np.zeros((1, 2)), horizon=MAX_HORIZON)
     traj = cs.optimal_trajectory(world, [0.0, 1.0, -1.0])
     assert traj.cells == ((0, 0), (0, 1))
     assert traj.features.tolist() == [0.0, 1.0, 1.0]
@@ -96,6 +97,7 @@ def test_a_horizon_of_a_million_on_a_1_by_2_grid_is_one_step() -> None:
         ),
         (lambda: cs.Gridworld(np.zeros((1000, 1000))), f"{MAX_CELLS:,}"),
         (lambda: cs.Gridworld(np.zeros((1, 2)), horizon=MAX_HORIZON + 1), f"{MAX_HORIZON:,}"),
+        (lambda: cs.Gridworld(np.zeros((1, 2)), horizon=10**6), f"{MAX_HORIZON:,}"),
     ],
 )
 def test_sizes_over_their_limit_are_refused_naming_the_limit(call: object, limit: str) -> None:
@@ -113,3 +115,38 @@ def test_sizes_at_their_limit_are_accepted() -> None:
 def test_generate_lava_shares_the_gridworlds_cell_limit() -> None:
     with pytest.raises(cs.InvalidArgumentError, match=f"{MAX_CELLS:,}"):
         cs.generate_lava((10**20, 1), rng=np.random.default_rng(0))
+
+
+def test_a_master_set_over_its_planning_limit_is_refused_naming_k_and_the_limit(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """Issue 25: K = 200,000 on a paper world planned for 38 s. The estimate (K × horizon ×
+    cells at the backend's rate) refuses it before any DP runs."""
+    from csmisspec_theory.worlds.gridworld import planning
+
+    def no_dp(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the DP ran before the refusal")
+
+    monkeypatch.setattr(planning.GridworldPlanner, "solve", no_dp)
+    world = cs.Gridworld(np.zeros((20, 20)), horizon=35)
+    with pytest.raises(cs.InvalidArgumentError, match=r"K = 200,000.*the limit is 12 s"):
+        cs.master_choice_set(world, cs.circle_prior(200_000))
+    # 200,000 × 35 × 400 cell-updates at 5.7 ns (numpy) ≈ 16 s; a tenth of the work passes the
+    # check (and reaches the DP, stubbed out here).
+    with pytest.raises(AssertionError, match="the DP ran"):
+        cs.master_choice_set(world, cs.circle_prior(20_000))
+
+
+def test_reproduce_with_a_million_prior_points_is_refused_in_one_line(tmp_path: Path) -> None:
+    click = pytest.importorskip("click.testing")
+    from csmisspec_theory.cli import main
+
+    out = tmp_path / "out"
+    result = click.CliRunner().invoke(
+        main, ["reproduce", "--smoke", "--no-figures", "--k", "1000000", "--out", str(out)]
+    )
+    assert result.exit_code == 1, result.output
+    assert "K = 1,000,000" in result.output
+    assert "limit" in result.output
+    assert "Traceback" not in result.output
+    assert not out.exists()

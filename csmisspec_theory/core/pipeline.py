@@ -46,6 +46,8 @@ from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError, UndefinedMeasureError
 from csmisspec_theory.validation import (
     TIE_TOL,
+    as_sequence,
+    check_flag,
     check_method,
     check_pair_masks,
     check_tol,
@@ -109,6 +111,13 @@ class ChoiceProblem:
             :class:`~csmisspec_theory.core.measures.BeliefPlanner` that plans from beliefs).
         elements: The master elements themselves (trajectories, …), for per-tuple objects;
             ``None`` when only arrays are wanted.
+
+    Raises:
+        InvalidTypeError: For a prior that is not a :class:`Prior`, a planner with neither a
+            ``plan`` nor a ``plan_beliefs`` method, or elements that are not an ordered
+            collection.
+        InvalidArgumentError: For values, true values or ``θ*`` of mismatched shapes or with
+            non-finite entries, or elements of another length than the master set.
     """
 
     values: FloatArray
@@ -121,6 +130,8 @@ class ChoiceProblem:
     def __post_init__(self) -> None:
         if not isinstance(self.prior, Prior):
             raise InvalidTypeError(f"prior must be a Prior, got {type(self.prior).__name__}")
+        if not callable(getattr(self.planner, "plan_beliefs", None)):
+            check_method(self.planner, "planner", "plan")
         u = float_array(self.values, "values", 2)
         v = float_array(self.true_values, "true_values", 1)
         t = float_array(self.theta_star, "theta_star", 1)
@@ -133,10 +144,13 @@ class ChoiceProblem:
             raise InvalidArgumentError(
                 f"theta_star must have shape ({self.prior.dim},), got {t.shape}"
             )
-        if self.elements is not None and len(self.elements) != v.size:
-            raise InvalidArgumentError(
-                f"elements has {len(self.elements)} entries for {v.size} master values"
-            )
+        if self.elements is not None:
+            elements = as_sequence(self.elements, "elements")
+            if len(elements) != v.size:
+                raise InvalidArgumentError(
+                    f"elements has {len(elements)} entries for {v.size} master values"
+                )
+            object.__setattr__(self, "elements", elements)
         object.__setattr__(self, "values", readonly(u))
         object.__setattr__(self, "true_values", readonly(v))
         object.__setattr__(self, "theta_star", readonly(t))
@@ -202,6 +216,8 @@ def evaluate(
     Raises:
         UndefinedMeasureError: When a tuple is DETECTABLE (``c_H ∉ C_R``): ``B_R`` is undefined.
         InvalidArgumentError: For masks of the wrong shape or empty sets.
+        InvalidTypeError: For a ``keep_probs`` that is not ``True`` or ``False``, or models
+            without the methods the pipeline calls.
 
     Examples:
         Three options with features ``(quality,)``; the human considered two of them, the
@@ -227,6 +243,7 @@ def evaluate(
         raise InvalidTypeError(f"problem must be a ChoiceProblem, got {type(problem).__name__}")
     r, h = check_pair_masks(robot, human, problem.size)
     t = check_tol(tol)
+    keep_probs = check_flag(keep_probs, "keep_probs")
     check_method(human_model, "human_model", "choose")
     check_method(robot_model, "robot_model", "beliefs")
     if reference_model is not None:
