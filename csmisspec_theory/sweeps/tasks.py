@@ -90,8 +90,10 @@ class TaskSpec:
             check_size(self.paper_world, "TaskSpec.paper_world", low=0, limit=len(PAPER_SEEDS) - 1)
         elif self.ecosystem is None and not isinstance(self.lava, tuple):
             raise InvalidTypeError("TaskSpec.lava must be a grid as nested tuples")
-        if self.cls not in [str(c) for c in PAPER_CLASSES]:
-            raise InvalidArgumentError(f"TaskSpec.cls must be a paper class, got {self.cls!r}")
+        if not isinstance(self.cls, str) or self.cls not in [str(c) for c in PAPER_CLASSES]:
+            raise InvalidArgumentError(f"TaskSpec.cls must be a paper class, got {self.cls!r:.40}")
+        if not isinstance(self.arm, str):
+            raise InvalidArgumentError(f"TaskSpec.arm must be one of {' '.join(ARMS)}")
         check_beta(self.beta, "TaskSpec.beta")
         check_beta(self.beta_h, "TaskSpec.beta_h")
         if self.arm not in ARMS:
