@@ -240,42 +240,32 @@ def verify(require_all: bool) -> None:
     click.echo(f"{total - rep.skipped} of {total} checks passed, none failed{note}.")
 
 
-_EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"
-
-
 @main.command(
     context_settings={"ignore_unknown_options": True, "allow_interspersed_args": False},
     add_help_option=False,
-    short_help="Run a script of experiments/ (without NAME: list them).",
+    short_help="Run an experiment (without NAME: list them).",
 )
 @click.argument("name", required=False)
 @click.argument("args", nargs=-1, type=click.UNPROCESSED)
 @click_user_errors
 def experiment(name: str | None, args: tuple[str, ...]) -> None:
-    """Run a script of experiments/ with its own options (from a source checkout).
+    """Run an experiment with its own options; without NAME, list them.
 
-    Without NAME, list the scripts; `csmisspec experiment NAME --help` shows a script's options.
+    `csmisspec experiment NAME --help` shows an experiment's options, `--smoke` runs its
+    seconds-long preset. Its output folder (`--out`) is written through a staging folder and
+    moved into place when the run finishes; Ctrl-C leaves nothing behind.
     """
-    import runpy
+    from csmisspec_theory.experiments import NAMES, describe, run_experiment
 
-    scripts = sorted(p.stem.replace("_", "-") for p in _EXPERIMENTS.glob("*.py"))
-    if not scripts:
-        raise click.ClickException(
-            "no experiments/ folder beside the package: the scripts ship with the source "
-            "checkout, not with the wheel"
-        )
     if name is None or name in ("-h", "--help"):
-        click.echo("Experiment scripts (csmisspec experiment NAME [OPTIONS]):")
-        for script in scripts:
-            click.echo(f"  {script}")
-        return
-    if name.replace("_", "-") not in scripts:
-        raise click.ClickException(
-            f"unknown experiment {name!r}; expected one of: {', '.join(scripts)}"
+        click.echo(
+            "Experiments (csmisspec experiment NAME [OPTIONS]; NAME --help for its options):"
         )
-    path = _EXPERIMENTS / f"{name.replace('-', '_')}.py"
-    sys.argv = [str(path), *args]
-    runpy.run_path(str(path), run_name="__main__")
+        width = max(map(len, NAMES))
+        for script in NAMES:
+            click.echo(f"  {script:<{width}}  {describe(script)}")
+        return
+    run_experiment(name, list(args), prog=f"csmisspec experiment {name}")
 
 
 def _register_sweeps() -> None:

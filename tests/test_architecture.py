@@ -27,6 +27,7 @@ LAYERS: dict[str, int] = {
     "reproduction": 5,
     "sweeps": 5,
     "plotting": 5,
+    "experiments": 6,
     "strategies": 6,
     "cli": 7,
     "__main__": 8,

@@ -12,9 +12,10 @@
 
 then decides the registered claims (:data:`~csmisspec_theory.reproduction.claims.CLAIMS`),
 computes what the figures show, and writes CSV and Markdown tables, ``claims.md``/``claims.json``,
-figures and ``metadata.json`` into the output folder. All files are written to a temporary
-folder first and moved into place at the end, so an interrupted run leaves no half-written
-output. The same configuration gives byte-identical CSV and Markdown files.
+figures and ``metadata.json`` into the output folder. All files are written to a staging
+folder first and moved into place at the end, and one run at a time may write into a folder
+(:func:`~csmisspec_theory.reproduction.staging.staged_output`), so an interrupted run leaves no
+half-written output. The same configuration gives byte-identical CSV and Markdown files.
 """
 
 from __future__ import annotations
@@ -22,13 +23,10 @@ from __future__ import annotations
 import json
 import math
 import os
-import shutil
-import tempfile
 import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -51,6 +49,7 @@ from csmisspec_theory.reproduction.report import (
 )
 from csmisspec_theory.reproduction.runs import RandomizedRun, goal_bias_tuple, run_randomized
 from csmisspec_theory.reproduction.setup import WorldSetup, evaluate_setup, setup_world
+from csmisspec_theory.reproduction.staging import staged_output
 from csmisspec_theory.reproduction.tables import per_sample_rows, tables
 from csmisspec_theory.worlds.gridworld.prior import circle_prior, theta_star_at
 
@@ -171,26 +170,6 @@ def _progress(show: bool | Callable[[str], None]) -> Iterator[Any]:
         yield bar
 
 
-@contextmanager
-def _staging(out: Path) -> Iterator[Path]:
-    """A temporary folder beside ``out`` whose files are moved into ``out`` on success only."""
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
-    except OSError as exc:  # name the user's folder, not the staging folder
-        raise OSError(
-            exc.errno, f"cannot write the output folder ({exc.strerror})", str(out)
-        ) from None
-
-    try:
-        yield tmp
-        out.mkdir(parents=True, exist_ok=True)
-        for f in sorted(tmp.iterdir()):
-            os.replace(f, out / f.name)
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-
-
 @dataclass(frozen=True, eq=False)
 class _Runs:
     """What the computing stages of a run produce."""
@@ -299,11 +278,16 @@ def reproduce(
 
     Returns:
         The :class:`~csmisspec_theory.reproduction.config.ReproductionResult`.
+
+    Raises:
+        MissingExtraError: If ``config.figures`` and matplotlib is not installed (before any
+            work; the message says how to skip the figures).
+        ImpossibleRequestError: If another run is writing into ``out`` right now.
     """
     from csmisspec_theory.worlds.gridworld import goal_bias_gridworld, paper_gridworlds
 
     if config.figures:  # before any work: a missing extra must not cost a run
-        require("matplotlib", "figures", "the figures (figures=True)")
+        require("matplotlib", "figures", "the figures (or skip them: --no-figures, figures=False)")
 
     timings: dict[str, float] = {}
     t_all = time.perf_counter()
@@ -314,7 +298,7 @@ def reproduce(
     gworld = goal_bias_gridworld() if goal_world is None else goal_world
     stages = [s for s in STAGES if config.figures or s != "figures"]
 
-    with _progress(progress) as bar, _staging(Path(out)) as tmp:
+    with _progress(progress) as bar, staged_output(out) as tmp:
         task = bar.add_task(stages[0], total=len(stages))  # the bar names the running stage
         clock = [time.perf_counter()]
 

@@ -1,16 +1,27 @@
-"""Scaffolding shared by the experiment scripts in ``experiments/``: options, config, errors."""
+"""Scaffolding shared by the experiments (``csmisspec experiment NAME``): options, config, errors.
+
+:func:`run_script` runs one: it parses the options, builds the typed configuration, writes an
+experiment's ``out`` folder through
+:func:`~csmisspec_theory.reproduction.staging.staged_output` (staged, one writer at a time),
+and turns a user mistake, Ctrl-C or SIGTERM into one line and a non-zero exit status.
+"""
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import dataclasses
+import signal
 import sys
-from collections.abc import Callable, Mapping, Sequence
+import threading
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
+from types import FrameType
 from typing import Any, TypeVar
 
 from csmisspec_theory.errors import CsMisspecError, describe_os_error
+from csmisspec_theory.reproduction.staging import staged_output
 from csmisspec_theory.validation import check_beta
 
 __all__ = [
@@ -104,6 +115,43 @@ def script_config(cls: Callable[..., _C], args: argparse.Namespace, smoke: Mappi
     return cls(**values)
 
 
+class _Terminated(BaseException):
+    """SIGTERM, unwinding the stack as Ctrl-C does (so the staging folder is removed)."""
+
+
+def _terminate(signum: int, frame: FrameType | None) -> None:
+    raise _Terminated
+
+
+@contextlib.contextmanager
+def _interruptible(parser: argparse.ArgumentParser) -> Iterator[None]:
+    """Ctrl-C and SIGTERM in the body: one line on stderr and exit status 130 or 143."""
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if main_thread else None
+    try:
+        yield
+    except KeyboardInterrupt:
+        parser.exit(128 + signal.SIGINT, f"{parser.prog}: interrupted (SIGINT); nothing written\n")
+    except _Terminated:
+        parser.exit(128 + signal.SIGTERM, f"{parser.prog}: terminated (SIGTERM); nothing written\n")
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _run(main: Callable[[_C], object], config: _C) -> None:
+    """Run ``main``; a configuration with an ``out`` folder writes it through a staging folder."""
+    out = getattr(config, "out", None)
+    if not isinstance(out, str):
+        main(config)
+        return
+    with staged_output(out) as tmp:
+        main(dataclasses.replace(config, out=str(tmp)))  # type: ignore[type-var]
+        written = sorted(p.name for p in tmp.iterdir())
+    if written:
+        print(f"wrote {', '.join(written)} to {out}")
+
+
 def run_script(
     parser: argparse.ArgumentParser,
     cls: Callable[..., _C],
@@ -112,21 +160,25 @@ def run_script(
     smoke: Mapping[str, Any],
     argv: Sequence[str] | None = None,
 ) -> None:
-    """Parse, configure and run an experiment script; a user mistake exits 2 with one line.
+    """Parse, configure and run an experiment; a user mistake exits 2 with one line.
 
     A :class:`~csmisspec_theory.errors.CsMisspecError` or an ``OSError`` (a missing file, say)
-    is printed as ``error: …`` on stderr without a traceback.
+    is printed as ``error: …`` on stderr without a traceback. A configuration with an ``out``
+    field has its folder written through a staging folder, moved into place only when ``main``
+    returns; another run writing into the same folder at the same time is refused. Ctrl-C or
+    SIGTERM prints one line and exits with status 130 or 143, leaving no partial folder.
     """
-    args = parser.parse_args(argv)
-    try:
-        main(script_config(cls, args, smoke))
-    except CsMisspecError as exc:
-        parser.exit(2, f"error: {exc}\n")
-    except BrokenPipeError:  # the reader went away (e.g. `| head`): nothing to report
-        sys.stderr.close()
-        raise SystemExit(0) from None
-    except OSError as exc:
-        parser.exit(2, f"error: {describe_os_error(exc)}\n")
+    with _interruptible(parser):
+        args = parser.parse_args(argv)
+        try:
+            _run(main, script_config(cls, args, smoke))
+        except CsMisspecError as exc:
+            parser.exit(2, f"error: {exc}\n")
+        except BrokenPipeError:  # the reader went away (e.g. `| head`): nothing to report
+            sys.stderr.close()
+            raise SystemExit(0) from None
+        except OSError as exc:
+            parser.exit(2, f"error: {describe_os_error(exc)}\n")
 
 
 def write_table(
