@@ -1,4 +1,8 @@
-"""The command line in a real process: SIGTERM and SIGINT leave nothing behind; piped progress."""
+"""The command line in a real process: SIGTERM and SIGINT leave nothing behind; piped progress.
+
+Commands start through ``_csmisspec_cli`` (what the installed ``csmisspec`` runs), whose signal
+handlers are in place before the package is imported.
+"""
 
 from __future__ import annotations
 
@@ -14,25 +18,96 @@ import pytest
 ENV = {**os.environ, "MPLBACKEND": "Agg"}
 
 
-def _start(out: Path, *extra: str) -> subprocess.Popen[str]:
-    cmd = [sys.executable, "-m", "csmisspec_theory", "reproduce", "--out", str(out), *extra]
+def _command(*args: str) -> subprocess.Popen[str]:
+    cmd = [sys.executable, "-m", "_csmisspec_cli", *args]
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
+
+
+def _start(out: Path, *extra: str) -> subprocess.Popen[str]:
+    return _command("reproduce", "--out", str(out), *extra)
+
+
+def _wait_for_staging(proc: subprocess.Popen[str], folder: Path, out: Path) -> None:
+    deadline = time.monotonic() + 60
+    while not any(p.name.startswith(f".{out.name}.partial-") for p in folder.iterdir()):
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() < deadline, "the run never started staging"
+        time.sleep(0.02)
+
+
+def _assert_one_line_and_nothing_left(proc: subprocess.Popen[str], folder: Path) -> None:
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode != 0
+    assert "Traceback" not in err
+    assert len(err.strip().splitlines()) <= 1, err
+    assert list(folder.iterdir()) == []  # no partial folder, no lock, no output folder
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
 def test_a_signal_mid_run_leaves_no_partial_output(tmp_path: Path, sig: signal.Signals) -> None:
     out = tmp_path / "results"
     proc = _start(out, "--samples", "4000")  # long enough to be caught mid-run
-    deadline = time.monotonic() + 60
-    while not any(p.name.startswith(".results.partial-") for p in tmp_path.iterdir()):
-        assert proc.poll() is None, proc.communicate()
-        assert time.monotonic() < deadline, "the run never started staging"
-        time.sleep(0.02)
+    _wait_for_staging(proc, tmp_path, out)
     proc.send_signal(sig)
-    _, err = proc.communicate(timeout=60)
-    assert proc.returncode != 0
-    assert "Traceback" not in err
-    assert list(tmp_path.iterdir()) == []  # neither a partial folder nor a results folder
+    _assert_one_line_and_nothing_left(proc, tmp_path)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
+def test_a_signal_mid_experiment_leaves_no_partial_output(
+    tmp_path: Path, sig: signal.Signals
+) -> None:
+    out = tmp_path / "biases"
+    proc = _command("experiment", "biases", "--smoke", "--out", str(out))
+    _wait_for_staging(proc, tmp_path, out)
+    proc.send_signal(sig)
+    _assert_one_line_and_nothing_left(proc, tmp_path)
+
+
+@pytest.mark.parametrize(
+    ("sig", "delay"),
+    [(signal.SIGINT, 0.05), (signal.SIGINT, 0.3), (signal.SIGINT, 0.8), (signal.SIGTERM, 0.3)],
+    ids=["SIGINT-0.05s", "SIGINT-0.3s", "SIGINT-0.8s", "SIGTERM-0.3s"],
+)
+def test_a_signal_during_start_up_is_one_line(
+    tmp_path: Path, sig: signal.Signals, delay: float
+) -> None:
+    # while the interpreter, the package, the command line or the experiment module loads
+    out = tmp_path / "robust"
+    proc = _command("experiment", "robust-inference", "--smoke", "--out", str(out))
+    time.sleep(delay)
+    proc.send_signal(sig)
+    _assert_one_line_and_nothing_left(proc, tmp_path)
+
+
+def test_a_run_killed_by_sigkill_is_cleaned_up_by_the_next_run(tmp_path: Path) -> None:
+    out = tmp_path / "results"
+    proc = _start(out, "--samples", "4000")
+    _wait_for_staging(proc, tmp_path, out)
+    proc.kill()  # no clean-up can run: the staging folder and the lock file stay
+    proc.communicate(timeout=60)
+    assert sorted(p.name.split("-")[0] for p in tmp_path.iterdir()) == [
+        ".results.lock", ".results.partial",
+    ]  # fmt: skip
+    again = _start(out, "--smoke", "--no-figures")
+    _, err = again.communicate(timeout=120)
+    assert again.returncode == 0, err
+    assert [p.name for p in tmp_path.iterdir()] == ["results"]
+
+
+def test_a_second_writer_into_the_same_folder_is_refused(tmp_path: Path) -> None:
+    out = tmp_path / "results"
+    first = _start(out, "--samples", "4000")
+    try:
+        _wait_for_staging(first, tmp_path, out)
+        second = _start(out, "--smoke", "--no-figures")
+        _, err = second.communicate(timeout=120)
+        assert second.returncode == 1
+        assert err.count("\n") == 1
+        assert f"another run (PID {first.pid}) is writing into the output folder" in err
+        assert str(out) in err
+    finally:
+        first.kill()
+        first.communicate(timeout=60)
 
 
 def test_piped_progress_names_each_stage(tmp_path: Path) -> None:

@@ -102,7 +102,7 @@ class EvaluationBatch:
 
         Raises:
             MissingExtraError: If pandas is not installed
-                (``pip install 'csmisspec-theory[sweep]'``).
+                (``pip install 'csmisspec-theory[tables]'``).
 
         Examples:
             >>> from csmisspec_theory import ChoiceProblem, evaluate, OptimalHuman, BoltzmannRobot
@@ -117,7 +117,7 @@ class EvaluationBatch:
             >>> frame.loc[0, "code"], frame.loc[0, "robot"]  # doctest: +SKIP
             ('EXACT', (0, 1))
         """
-        require("pandas", "sweep", "EvaluationBatch.to_frame")
+        require("pandas", "tables", "EvaluationBatch.to_frame")
         pd = importlib.import_module("pandas")
 
         cls = self.classification

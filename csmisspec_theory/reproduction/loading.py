@@ -97,7 +97,7 @@ def load_results(folder: str | os.PathLike[str]) -> LoadedResults:
         MissingFileError: If the folder does not exist or has no ``claims.json``.
         InvalidArgumentError: If it is not a folder, or a file in it is not the format the
             reproduction writes.
-        MissingExtraError: If pandas is not installed (``pip install 'csmisspec-theory[sweep]'``).
+        MissingExtraError: If pandas is not installed (``pip install 'csmisspec-theory[tables]'``).
 
     Examples:
         >>> results = load_results("out")  # doctest: +SKIP
@@ -105,7 +105,7 @@ def load_results(folder: str | os.PathLike[str]) -> LoadedResults:
         (True, 60)
     """
     path = as_path(folder, "folder")
-    require("pandas", "sweep", "load_results")
+    require("pandas", "tables", "load_results")
     pd = importlib.import_module("pandas")
 
     if not path.exists():
