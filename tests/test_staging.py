@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 import pytest
@@ -88,3 +89,17 @@ def test_the_command_line_refuses_a_second_writer_in_one_line(tmp_path: Path) ->
             assert len(lines) == 1, result.output
             assert "another run" in lines[0]
             assert str(out) in lines[0]
+
+
+def test_reproduce_without_matplotlib_says_how_to_skip_the_figures(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib now fails
+    out = tmp_path / "results"
+    result = CliRunner().invoke(main, ["reproduce", "--smoke", "--out", str(out)])
+    assert result.exit_code == 1
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1, result.output
+    assert "--no-figures" in lines[0]
+    assert "csmisspec-theory[figures]" in lines[0]
+    assert list(tmp_path.iterdir()) == []  # refused before any work

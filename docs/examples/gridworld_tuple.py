@@ -1,15 +1,25 @@
 """Tutorial, part 2: demonstrations, the master set, one misspecified tuple, evaluated and plotted.
 
-Writes ``gridworld_tuple.png`` into the current directory.
+Writes ``gridworld_tuple.png`` into the current directory. The figure needs matplotlib, the
+``figures`` extra: without it the script stops with one line naming the extra.
 """
+
+import sys
+
+import numpy as np
+
+import csmisspec_theory as cs
+from csmisspec_theory.errors import MissingExtraError, require
+
+try:
+    require("matplotlib", "figures", "this example's figure")
+except MissingExtraError as missing:
+    sys.exit(f"gridworld_tuple.py: {missing}")
 
 import matplotlib
 
 matplotlib.use("Agg")  # no display needed
 import matplotlib.pyplot as plt
-import numpy as np
-
-import csmisspec_theory as cs
 
 # --8<-- [start:world]
 # 1. A world of the paper: 20 x 20, lava in [0, 1], start upper left, goal lower right.

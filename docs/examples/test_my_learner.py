@@ -5,11 +5,16 @@ directly (``python test_my_learner.py``), which calls each test once.
 """
 
 import numpy as np
-from hypothesis import given
-from hypothesis import strategies as st
 
 import csmisspec_theory as cs
+
+# The strategies need the `strategies` extra (hypothesis); without it, this import stops with the
+# package's MissingExtraError, which names the extra to install.
 from csmisspec_theory.strategies import choice_set_pairs, feature_matrices, priors
+
+# isort: split
+from hypothesis import given
+from hypothesis import strategies as st
 
 
 def my_learner(features, chosen, thetas, beta=1.0):
