@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import runpy
+import sys
 from pathlib import Path
 
 import pytest
@@ -67,3 +68,16 @@ def test_an_output_folder_is_written_whole_and_named(tmp_path: Path) -> None:
     assert written == ["old", "repeated.csv", "repeated.md", "repeated.png"]
     assert f"wrote repeated.csv, repeated.md, repeated.png to {out}" in result.output
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rep"]  # no staging folder, no lock
+
+
+@pytest.mark.parametrize("name", ["biases", "repeated-feedback", "beta-misspecification"])
+def test_without_matplotlib_an_experiment_names_the_extra_before_any_work(
+    name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib now fails
+    out = tmp_path / "out"
+    result = CliRunner().invoke(main, ["experiment", name, "--smoke", "--out", str(out)])
+    assert result.exit_code == 2
+    assert result.output.strip().splitlines() == [result.output.strip()]
+    assert "pip install 'csmisspec-theory[figures]'" in result.output
+    assert list(tmp_path.iterdir()) == []

@@ -27,6 +27,7 @@ import numpy as np
 
 import csmisspec_theory as cs
 from csmisspec_theory.core.sampling import sample_class_tuples
+from csmisspec_theory.errors import require
 from csmisspec_theory.models import BoltzmannHuman, BoltzmannRobot
 from csmisspec_theory.models.expectation import expected_evaluation
 from csmisspec_theory.reproduction import (
@@ -197,6 +198,7 @@ def heatmap(config: Config, rows: list[dict[str, float | str]], path: Path) -> N
 
 
 def main(config: Config) -> list[dict[str, float | str]]:
+    require("matplotlib", "figures", "the heat-map")  # before any work
     rows = grid(config)
     out = Path(config.out)
     text = markdown(config, rows)

@@ -30,6 +30,7 @@ import numpy as np
 
 import csmisspec_theory as cs
 from csmisspec_theory.core.pipeline import ChoiceProblem
+from csmisspec_theory.errors import require
 from csmisspec_theory.feedback.demonstration import (
     EVALUATION_TOL,
     demonstration_problem,
@@ -211,6 +212,7 @@ def figure(rows: list[dict[str, float | str]], path: Path) -> None:
 
 
 def main(config: Config) -> list[dict[str, float | str]]:
+    require("matplotlib", "figures", "the class-frequency figure")  # before any work
     rows = summarise(config)
     out = Path(config.out)
     text = markdown(config, rows)

@@ -192,6 +192,8 @@ def figure(config: Config, rows: list[dict[str, float | str]], path: Path) -> No
 
 
 def main(config: Config) -> list[dict[str, float | str]]:
+    if config.figures:  # before any work
+        require("matplotlib", "figures", "the detection figure (or --no-figures)")
     rows = summary(config, run(config))
     out = Path(config.out)
     text = markdown(config, rows)

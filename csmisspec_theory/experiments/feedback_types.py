@@ -35,7 +35,7 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import Prior
-from csmisspec_theory.errors import InvalidArgumentError, UndefinedMeasureError
+from csmisspec_theory.errors import InvalidArgumentError, UndefinedMeasureError, require
 from csmisspec_theory.feedback import FEEDBACK_TYPES, evaluate_masks
 from csmisspec_theory.feedback.comparison import (
     comparison_problem,
@@ -307,6 +307,8 @@ def figure(data: list[Row], path: Path) -> None:
 
 
 def main(config: Config) -> list[dict[str, object]]:
+    if config.figure:  # before any work
+        require("matplotlib", "figures", "the figure (or --no-figure)")
     data = list(rows(config))
     table = summary(data)
     out = Path(config.out)

@@ -26,6 +26,7 @@ import numpy as np
 
 import csmisspec_theory as cs
 from csmisspec_theory.core.sampling import sample_class_tuples
+from csmisspec_theory.errors import require
 from csmisspec_theory.models import BoltzmannHuman
 from csmisspec_theory.models.repeated import FeedbackStep, sequence_measures
 from csmisspec_theory.reproduction import (
@@ -172,6 +173,7 @@ def figure(config: Config, rows: list[dict[str, float | str]], path: Path) -> No
 
 
 def main(config: Config) -> list[dict[str, float | str]]:
+    require("matplotlib", "figures", "the figure")  # before any work
     rows = run(config)
     out = Path(config.out)
     text = markdown(config, rows)

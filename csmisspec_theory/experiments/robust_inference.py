@@ -211,6 +211,8 @@ def cdf_figure(regrets: dict[str, dict[str, np.ndarray]], path: Path) -> None:
 
 
 def main(config: Config) -> list[dict[str, float | str]]:
+    if config.figures:  # before any work
+        require("matplotlib", "figures", "the regret CDF figure (or --no-figures)")
     regrets = run(config)
     rows = summary(regrets)
     out = Path(config.out)
