@@ -64,19 +64,39 @@ def test_a_signal_mid_experiment_leaves_no_partial_output(
 
 
 @pytest.mark.parametrize(
-    ("sig", "delay"),
-    [(signal.SIGINT, 0.05), (signal.SIGINT, 0.3), (signal.SIGINT, 0.8), (signal.SIGTERM, 0.3)],
-    ids=["SIGINT-0.05s", "SIGINT-0.3s", "SIGINT-0.8s", "SIGTERM-0.3s"],
+    ("sig", "module"),
+    [
+        (signal.SIGINT, "numpy"),  # while the package is being imported
+        (signal.SIGINT, "click"),  # while the command line is being imported
+        (signal.SIGINT, "csmisspec_theory.models.robust"),  # while the experiment loads
+        (signal.SIGTERM, "numpy"),
+        (signal.SIGTERM, "csmisspec_theory.models.robust"),
+    ],
+    ids=lambda v: getattr(v, "name", v),
 )
 def test_a_signal_during_start_up_is_one_line(
-    tmp_path: Path, sig: signal.Signals, delay: float
+    tmp_path: Path, sig: signal.Signals, module: str
 ) -> None:
-    # while the interpreter, the package, the command line or the experiment module loads
+    # -X importtime reports each import as it finishes: the signal is sent when `module` has
+    # been imported, i.e. in the middle of the import that needed it (deterministic, unlike a
+    # delay, which may land in the interpreter's own initialisation).
     out = tmp_path / "robust"
-    proc = _command("experiment", "robust-inference", "--smoke", "--out", str(out))
-    time.sleep(delay)
+    cmd = [sys.executable, "-X", "importtime", "-m", "_csmisspec_cli", "experiment",
+           "robust-inference", "--smoke", "--out", str(out)]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
+    assert proc.stderr is not None
+    for line in proc.stderr:
+        if line.startswith("import time:") and line.rsplit("|", 1)[-1].strip() == module:
+            break
+    else:
+        pytest.fail(f"{module} was never imported")
     proc.send_signal(sig)
-    _assert_one_line_and_nothing_left(proc, tmp_path)
+    _, rest = proc.communicate(timeout=60)
+    err = "".join(line for line in rest.splitlines(True) if not line.startswith("import time:"))
+    assert proc.returncode == 128 + sig, err
+    assert "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1, err
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_a_run_killed_by_sigkill_is_cleaned_up_by_the_next_run(tmp_path: Path) -> None:

@@ -57,33 +57,57 @@ def _locked(out: Path) -> Iterator[None]:
     import fcntl
 
     path = lock_path(out)
-    while True:
-        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
-        try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            pid = _holder(fd)
-            os.close(fd)
-            raise ImpossibleRequestError(
-                f"another run (PID {pid}) is writing into the output folder {str(out)!r}; "
-                "wait for it to finish or choose another output folder"
-            ) from None
-        # The previous holder may have removed the file between our open and our lock: then
-        # we hold a lock on a file nobody else sees, and must lock the current one instead.
-        try:
-            same = os.stat(path).st_ino == os.fstat(fd).st_ino
-        except FileNotFoundError:
-            same = False
-        if same:
-            break
-        os.close(fd)
+    fd = -1
     try:
+        while True:
+            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                pid = _holder(fd)
+                os.close(fd)
+                fd = -1
+                raise ImpossibleRequestError(
+                    f"another run (PID {pid}) is writing into the output folder {str(out)!r}; "
+                    "wait for it to finish or choose another output folder"
+                ) from None
+            # The previous holder may have removed the file between our open and our lock:
+            # then we hold a lock on a file nobody else sees, and must lock the current one.
+            if _same_file(path, fd):
+                break
+            os.close(fd)
+            fd = -1
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"{os.getpid()}\n".encode("ascii"), 0)
         yield
     finally:
-        with contextlib.suppress(OSError):
-            path.unlink()
+        if fd >= 0:
+            _release(path, fd)
+
+
+def _same_file(path: Path, fd: int) -> bool:
+    try:
+        return os.stat(path).st_ino == os.fstat(fd).st_ino
+    except FileNotFoundError:
+        return False
+
+
+def _release(path: Path, fd: int) -> None:
+    """Remove the lock file and close it, unless another process holds it.
+
+    Locking again is a no-op when this descriptor holds the lock, so this is safe also when a
+    signal arrived between taking the lock and knowing it was taken.
+    """
+    import fcntl
+
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        if _same_file(path, fd):
+            with contextlib.suppress(OSError):
+                path.unlink()
+    except BlockingIOError:  # another process holds it: its file, not ours to remove
+        pass
+    finally:
         os.close(fd)
 
 
@@ -128,12 +152,14 @@ def staged_output(out: str | os.PathLike[str]) -> Iterator[Path]:
     try:
         with _locked(out):
             _remove_stale(out)
-            tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
             try:
+                tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=out.parent))
                 yield tmp
                 _move_into(tmp, out)
             finally:
-                shutil.rmtree(tmp, ignore_errors=True)
+                # Every staging folder of ``out`` is this run's or stale while the lock is held;
+                # removing them all also covers a signal between mkdtemp and its return.
+                _remove_stale(out)
     except OSError as exc:  # name the user's folder, not the staging folder or the lock
         internal = f".{out.name}."
         if exc.filename is None or any(
