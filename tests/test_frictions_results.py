@@ -64,7 +64,7 @@ def test_to_frame_without_pandas_is_a_one_line_missing_extra_error(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
     monkeypatch.setitem(sys.modules, "pandas", None)
-    with pytest.raises(MissingExtraError, match=r"pip install 'csmisspec-theory\[sweep\]'") as e:
+    with pytest.raises(MissingExtraError, match=r"pip install 'csmisspec-theory\[tables\]'") as e:
         _batch().to_frame()
     assert "\n" not in str(e.value)
 
