@@ -3,7 +3,7 @@
 Runs the sweeps of ``docs/examples/sensitivity.toml`` (the lava generator, θ*, the horizon and
 the master set, one at a time and jointly) and ``docs/examples/sensitivity_k_beta.toml`` (K × β)
 through the sweep engine (resumable: a rerun skips finished tasks), then writes the study's
-report (:mod:`csmisspec_theory.sweeps.sensitivity_report`): ``study.csv`` (every statistic,
+report (:mod:`csmisspec_theory.reproduction.sensitivity_report`): ``study.csv`` (every statistic,
 verdict and distance per setting), ``study.md`` and ``fig_sensitivity_*.png``.
 
     python experiments/sensitivity.py [--out results/sensitivity] [--workers N] [--smoke]
@@ -22,7 +22,7 @@ from pathlib import Path
 
 from csmisspec_theory.errors import CsMisspecError
 from csmisspec_theory.sweeps import load_config, load_results, run_sweep
-from csmisspec_theory.sweeps.sensitivity_report import study_rows, write_study
+from csmisspec_theory.reproduction.sensitivity_report import study_rows, write_study
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "docs" / "examples"
 STUDY = ("sensitivity.toml", "sensitivity_k_beta.toml")

@@ -17,7 +17,7 @@ from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.reproduction.config import PAPER
 from csmisspec_theory.sweeps import SweepConfig, parse_config, plan_tasks
 from csmisspec_theory.sweeps.sensitivity import Setting, parse_setting, setting_setup
-from csmisspec_theory.sweeps.sensitivity_report import dimension, study_rows
+from csmisspec_theory.reproduction.sensitivity_report import dimension, study_rows
 from csmisspec_theory.worlds.gridworld import seeded_gridworld
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -176,7 +176,7 @@ def test_the_smoke_study_runs_and_reports(tmp_path: Path, monkeypatch: pytest.Mo
 
 def test_the_figures_quoted_on_the_reproduction_page_are_the_committed_study() -> None:
     """Every number the page's sensitivity section quotes is computed here from study.csv."""
-    from csmisspec_theory.sweeps.sensitivity_report import read_study
+    from csmisspec_theory.reproduction.sensitivity_report import read_study
 
     rows = read_study(ROOT / "docs" / "reproduction" / "sensitivity" / "study.csv")
     page = " ".join((ROOT / "docs" / "reproduction" / "index.md").read_text("utf-8").split())
