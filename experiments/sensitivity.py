@@ -21,8 +21,8 @@ import sys
 from pathlib import Path
 
 from csmisspec_theory.errors import CsMisspecError
-from csmisspec_theory.sweeps import load_config, load_results, run_sweep
 from csmisspec_theory.reproduction.sensitivity_report import study_rows, write_study
+from csmisspec_theory.sweeps import load_config, load_results, run_sweep
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "docs" / "examples"
 STUDY = ("sensitivity.toml", "sensitivity_k_beta.toml")

@@ -15,9 +15,9 @@ import pytest
 import csmisspec_theory as cs
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
 from csmisspec_theory.reproduction.config import PAPER
+from csmisspec_theory.reproduction.sensitivity_report import dimension, study_rows
 from csmisspec_theory.sweeps import SweepConfig, parse_config, plan_tasks
 from csmisspec_theory.sweeps.sensitivity import Setting, parse_setting, setting_setup
-from csmisspec_theory.reproduction.sensitivity_report import dimension, study_rows
 from csmisspec_theory.worlds.gridworld import seeded_gridworld
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -139,10 +139,10 @@ def setting_setup(setting: str, world_index: int, seed: int, k: int, label: str)
     The map is the generator's with the setting's options and seed ``world_index + 4 · seed``,
     20 × 20, start and goal cleared; ``θ*`` the prior point nearest the setting's angle.
     """
-    from csmisspec_theory.worlds.setup import setup_from_master
     from csmisspec_theory.worlds.gridworld import Gridworld, circle_prior, master_choice_set
     from csmisspec_theory.worlds.gridworld.lava import generate_lava
     from csmisspec_theory.worlds.gridworld.prior import theta_star_at
+    from csmisspec_theory.worlds.setup import setup_from_master
 
     s = parse_setting(setting)
     lava = generate_lava(

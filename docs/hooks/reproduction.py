@@ -203,7 +203,11 @@ def _write_study_figures(out: Path = GENERATED, study: Path = STUDY) -> None:
     out.mkdir(parents=True, exist_ok=True)
     try:
         os.environ.setdefault("MPLBACKEND", "Agg")
-        from csmisspec_theory.reproduction.sensitivity_report import HEADLINE, plot_study, read_study
+        from csmisspec_theory.reproduction.sensitivity_report import (
+            HEADLINE,
+            plot_study,
+            read_study,
+        )
 
         names = [f"sensitivity_{n}.png" for n in range(len(HEADLINE))]
         stale = [p for p in (out / n for n in names)
