@@ -9,7 +9,8 @@
   :mod:`~csmisspec_theory.reproduction.report`, :mod:`~csmisspec_theory.reproduction.formats`:
   the outputs;
 * :mod:`~csmisspec_theory.reproduction.run`: :func:`reproduce`, which chains them;
-* :mod:`~csmisspec_theory.reproduction.scripts`: scaffolding of the ``experiments/`` scripts.
+* :mod:`~csmisspec_theory.reproduction.scripts`: scaffolding of the experiments
+  (``csmisspec_theory.experiments``).
 """
 
 from csmisspec_theory.reproduction.claims import (

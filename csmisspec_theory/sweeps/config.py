@@ -187,10 +187,10 @@ FACTORS: dict[str, Factor] = {
 """The factors a sweep's grid can vary, by their ``[grid]`` key, in column order."""
 
 PLANNED_FACTORS: dict[str, str] = {
-    "feedback": "sweeps evaluate demonstrations only; experiments/feedback_types.py compares "
-    "the feedback types",
-    "human": "sweeps vary the human through beta_h only; experiments/biases.py runs the bias "
-    "models",
+    "feedback": "sweeps evaluate demonstrations only; `csmisspec experiment feedback-types` "
+    "compares the feedback types",
+    "human": "sweeps vary the human through beta_h only; `csmisspec experiment biases` runs the "
+    "bias models",
 }
 """Factors named in SPEC §6.5 that a sweep cannot vary yet, with where to go instead."""
 
