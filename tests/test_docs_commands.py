@@ -45,6 +45,7 @@ SHELLS = {"bash", "sh", "shell", "console"}
 NOT_SELF_CONTAINED = {
     "from csmisspec_theory.sweeps import load_results, sweep_report": "reads a sweep's results",
     "from csmisspec_theory.models import log_bayes_factor, rank_check": "continues the block above",
+    "from csmisspec_theory.reproduction.compare import compare_folders": "reads a run's results",
 }
 # Placeholders in command lines, and a real value for each.
 PLACEHOLDERS = {"NAME": "biases", "CONFIG": "docs/examples/sweep.toml", "FOLDER": "results",
