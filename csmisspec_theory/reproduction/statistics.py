@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -18,6 +19,7 @@ __all__ = [
 ]
 
 FloatArray = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.integer[Any]]
 
 
 def summary_stats(x: FloatArray) -> dict[str, float]:
@@ -65,10 +67,12 @@ def bootstrap_statistics(
 
     The resamples are the rows of ``x[rng.integers(0, len(x), (n, len(x)))]``, drawn in blocks.
     For the order statistics of this module (:data:`median_rows`, :data:`p95_rows`) the rows
-    are never materialised: each draw is mapped to the rank of its element in ``x`` (a 16-bit
-    integer while ``len(x) ≤ 65,536``), the ranks are sorted, and the statistic is read off the
-    sorted ranks with numpy's own interpolation; the same numbers, bit for bit, several times
-    faster than partitioning the floats.
+    are never materialised nor sorted: each draw is mapped to the rank of its element in ``x``
+    (ties in index order), the ranks of each resample are counted, and the one or two order
+    statistics the statistic needs are found from the cumulative counts (see
+    :func:`_order_statistics`); the statistic is then computed from them with numpy's own
+    arithmetic. The same numbers, bit for bit, as sorting, at a speed that does not depend on
+    the CPU's SIMD sort (16-bit sorts are fast only with AVX-512, 32-bit ones only from AVX2).
 
     Examples:
         >>> g = np.random.default_rng(0)
@@ -77,35 +81,76 @@ def bootstrap_statistics(
     """
     size = max(int(x.size), 1)
     block = max(1, _BLOCK_ELEMENTS // size)
-    quantile = stat if isinstance(stat, RowQuantile) and 0 < x.size <= 2**16 else None
+    quantile = stat if isinstance(stat, RowQuantile) and 0 < x.size < 2**31 else None
     if quantile is not None:
         order = np.argsort(x, kind="stable")
         ordered = x[order]
-        rank = np.empty(x.size, dtype=np.uint16)
-        rank[order] = np.arange(x.size)  # x[i] is ordered[rank[i]] (ties in index order)
+        rank = np.empty(x.size, dtype=np.int32)
+        rank[order] = np.arange(x.size, dtype=np.int32)  # x[i] is ordered[rank[i]]
+        kth = quantile.order_statistics(x.size)
     parts = []
     for lo in range(0, n, block):
         # int32 draws are the same numbers as int64 ones (numpy draws both from the same 32-bit
         # stream for ranges below 2³²) and leave the generator in the same state, faster.
         idx = rng.integers(0, x.size, size=(min(block, n - lo), x.size), dtype=np.int32)
         if quantile is not None:
-            ranks = rank[idx]
-            ranks.sort(axis=1)
-            parts.append(quantile.of_sorted(ordered, ranks))
+            values = ordered[_order_statistics(rank[idx], kth)]
+            parts.append(quantile.of_order_statistics(values, x.size))
         else:
             parts.append(stat(x[idx]))
     return np.concatenate(parts) if parts else np.zeros(0)
 
 
 _BLOCK_ELEMENTS = 2**21
-"""Resampled values held at once by a bootstrap (16 MiB of float64)."""
+"""Resampled values held at once by a bootstrap (8 MiB of int32 draws)."""
+
+_BUCKET = 128
+"""Ranks per bucket of :func:`_order_statistics`'s two-level count."""
+
+_ROWS = 8
+"""Resamples counted at once by :func:`_order_statistics` (their counts stay in the L2 cache)."""
+
+
+def _order_statistics(ranks: IntArray, kth: tuple[int, ...]) -> IntArray:
+    """The ``k``-th smallest entry (from 0) of each row of ``ranks``, for each ``k`` in ``kth``.
+
+    The same numbers as ``numpy.sort(ranks, axis=1)[:, kth]``, found by counting: each row's
+    entries, all in ``[0, m)``, are counted per value (``numpy.bincount``); the cumulative
+    counts of buckets of :data:`_BUCKET` values locate the bucket holding the ``k``-th entry,
+    and the cumulative counts inside that bucket locate the entry. A few passes over
+    ``m`` counts per row, whatever the CPU; no sort.
+
+    Args:
+        ranks: ``(r, m)`` integers in ``[0, m)``.
+        kth: Order statistics to read, each in ``[0, m)``.
+
+    Returns:
+        ``(r, len(kth))`` integers: ``out[i, j]`` is the ``kth[j]``-th smallest of ``ranks[i]``.
+    """
+    r, m = ranks.shape
+    buckets = -(-m // _BUCKET)
+    width = buckets * _BUCKET
+    out = np.empty((r, len(kth)), dtype=np.intp)
+    for lo in range(0, r, _ROWS):
+        part = ranks[lo : lo + _ROWS]
+        rows = part.shape[0]
+        at = np.arange(rows)
+        flat = (part + (at * width)[:, None]).ravel()
+        counts = np.bincount(flat, minlength=rows * width).reshape(rows, buckets, _BUCKET)
+        cumulative = np.cumsum(counts.sum(axis=2), axis=1)  # entries in buckets 0..b
+        for j, k in enumerate(kth):
+            bucket = np.count_nonzero(cumulative <= k, axis=1)  # the bucket holding entry k
+            before = np.where(bucket > 0, cumulative[at, bucket - 1], 0)
+            inside = np.cumsum(counts[at, bucket], axis=1) + before[:, None]
+            out[lo : lo + rows, j] = bucket * _BUCKET + np.count_nonzero(inside <= k, axis=1)
+    return out
 
 
 class RowQuantile:
     """A per-row order statistic of resamples: the median or a percentile (linear method).
 
     Calling it on an ``(r, m)`` array gives ``numpy.median`` or ``numpy.percentile`` of each
-    row; :func:`bootstrap_statistics` reads the same numbers off sorted ranks instead.
+    row; :func:`bootstrap_statistics` computes the same numbers from counted ranks instead.
 
     Args:
         q: The percentile in ``[0, 100]``, or ``None`` for the median.
@@ -121,27 +166,39 @@ class RowQuantile:
         )
         return out
 
-    def of_sorted(self, ordered: FloatArray, ranks: npt.NDArray[np.uint16]) -> FloatArray:
-        """The statistic of each resample ``ordered[ranks[r]]`` (each row of ranks sorted).
-
-        Only the columns the statistic needs are read, with numpy's arithmetic.
-        """
-        m = ranks.shape[1]
+    def order_statistics(self, m: int) -> tuple[int, ...]:
+        """The order statistics (from 0) of a sample of ``m`` that the statistic reads."""
         if self.q is None:  # numpy.median: the mean of the middle one or two
             half = m // 2
-            middle = ordered[ranks[:, half - 1 + m % 2 : half + 1]]
-            med: FloatArray = np.mean(middle, axis=1)
+            return tuple(range(half - 1 + m % 2, half + 1))
+        below, _ = self._linear(m)
+        return below, min(below + 1, m - 1)
+
+    def of_order_statistics(self, values: FloatArray, m: int) -> FloatArray:
+        """The statistic of each row from its :meth:`order_statistics`, with numpy's arithmetic.
+
+        Args:
+            values: ``(r, len(self.order_statistics(m)))``: row ``i`` holds the order
+                statistics of resample ``i``.
+            m: The size of each resample.
+        """
+        if self.q is None:
+            med: FloatArray = np.mean(values, axis=1)
             return med
-        virtual = (m - 1) * (self.q / 100)  # numpy.percentile, method "linear"
-        below = int(np.floor(virtual))
-        gamma = float(virtual - below)
-        a = ordered[ranks[:, below]]
-        b = ordered[ranks[:, min(below + 1, m - 1)]]
+        a, b = values[:, 0], values[:, 1]
         diff = b - a
+        _, gamma = self._linear(m)
         out: FloatArray = a + diff * gamma
         if gamma >= 0.5:
             out = b - diff * (1 - gamma)
         return out
+
+    def _linear(self, m: int) -> tuple[int, float]:
+        """numpy.percentile's "linear" method: the index below the percentile and the weight."""
+        assert self.q is not None
+        virtual = (m - 1) * (self.q / 100)
+        below = int(np.floor(virtual))
+        return below, float(virtual - below)
 
 
 median_rows = RowQuantile(None)
