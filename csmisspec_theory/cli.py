@@ -41,8 +41,34 @@ def _console(**kwargs: Any) -> Any:
     return _Console(**kwargs)
 
 
+def _print_version(ctx: click.Context, _param: click.Parameter, value: bool) -> None:
+    """``--version``: the package's version and the backend its compiled kernels use."""
+    if not value or ctx.resilient_parsing:
+        return
+    from csmisspec_theory.core.inference import BACKENDS, default_backend
+
+    backend = default_backend()
+    if os.environ.get("CSMISSPEC_DP_BACKEND"):
+        how = "set by CSMISSPEC_DP_BACKEND"
+        if backend not in BACKENDS:
+            how = f"unknown: CSMISSPEC_DP_BACKEND must be one of {', '.join(BACKENDS)}"
+    elif backend == "numba":
+        how = "compiled; CSMISSPEC_DP_BACKEND=numpy selects the numpy reference"
+    else:
+        how = "the reference; the compiled extra adds numba"
+    click.echo(f"csmisspec, version {__version__}\nbackend: {backend} ({how})")
+    ctx.exit()
+
+
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
-@click.version_option(__version__, prog_name="csmisspec")
+@click.option(
+    "--version",
+    is_flag=True,
+    expose_value=False,
+    is_eager=True,
+    callback=_print_version,
+    help="Show the version and the kernel backend, and exit.",
+)
 def main() -> None:
     """Choice-set misspecification in reward inference: classify, infer, reproduce, verify."""
 

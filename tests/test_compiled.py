@@ -2,8 +2,8 @@
 
 The planner's DP and rollout, the posterior kernel (bit-identical, ties included), the
 correction tube's DPs (the max DP the same numbers, the log-sum-exp within 1e-12 relative to
-``max(1, |value|)``), the backend choice, and ``evaluate_pairs``' mask fast path. The whole
-property suite also runs with ``CSMISSPEC_DP_BACKEND=numba`` in CI.
+``max(1, |value|)``), the backend choice (numba whenever it imports), and ``evaluate_pairs``'
+mask fast path. The whole property suite also runs with ``CSMISSPEC_DP_BACKEND=numpy`` in CI.
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ import csmisspec_theory.core
 from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.core.inference import (
     boltzmann_log_likelihoods,
+    default_backend,
     normalise_log_likelihoods,
     posterior_values_batch,
 )
@@ -223,6 +224,25 @@ def test_without_numba_the_compiled_backend_names_the_extra(
     assert posterior_values_batch([[0.0]], [[True]], [0], Prior([[1.0]])).probs.tolist() == [[1.0]]
 
 
+@pytest.mark.parametrize("numba_imports", [pytest.param(True, marks=needs_numba), False])
+def test_the_default_backend_is_numba_when_it_imports_and_the_variable_overrides_it(
+    monkeypatch: pytest.MonkeyPatch, numba_imports: bool
+) -> None:
+    if not numba_imports:
+        monkeypatch.setitem(sys.modules, "numba", None)  # import numba now fails
+    monkeypatch.delenv("CSMISSPEC_DP_BACKEND", raising=False)
+    assert default_backend() == ("numba" if numba_imports else "numpy")
+    world = cs.Gridworld(np.zeros((2, 2)), horizon=3)
+    assert GridworldPlanner(world).backend == default_backend()
+    for name in ("numpy", "numba"):
+        monkeypatch.setenv("CSMISSPEC_DP_BACKEND", name)
+        assert default_backend() == name
+    monkeypatch.setenv("CSMISSPEC_DP_BACKEND", "numpy")  # forces the reference
+    assert GridworldPlanner(world).backend == "numpy"
+    monkeypatch.setenv("CSMISSPEC_DP_BACKEND", "")  # empty: unset
+    assert default_backend() == ("numba" if numba_imports else "numpy")
+
+
 def _centre(world: cs.Gridworld, actions: list[int]) -> cs.Trajectory:
     """The episode that plays ``actions`` from the start, cut at the goal."""
     succ, goal = world.successor_table(), world.state_index(world.goal)
@@ -290,3 +310,22 @@ def test_evaluate_pairs_raises_the_first_error_in_pair_order() -> None:
         evaluate_pairs(world, master, [(full, full), (full, empty), (empty, full)], ts, prior)
     with pytest.raises(cs.InvalidArgumentError, match=r"pairs\[0\] robot set: a membership"):
         evaluate_pairs(world, master, [(np.ones(n + 1, dtype=bool), full)], ts, prior)
+
+
+def test_the_version_names_the_backend(monkeypatch: pytest.MonkeyPatch) -> None:
+    pytest.importorskip("click")
+    from click.testing import CliRunner
+
+    from csmisspec_theory.cli import main
+
+    monkeypatch.setenv("CSMISSPEC_DP_BACKEND", "numpy")
+    result = CliRunner().invoke(main, ["--version"])
+    assert result.exit_code == 0
+    assert result.output.splitlines() == [
+        f"csmisspec, version {cs.__version__}",
+        "backend: numpy (set by CSMISSPEC_DP_BACKEND)",
+    ]
+    monkeypatch.setenv("CSMISSPEC_DP_BACKEND", "")
+    monkeypatch.setitem(sys.modules, "numba", None)
+    output = CliRunner().invoke(main, ["--version"]).output
+    assert output.splitlines()[1] == "backend: numpy (the reference; the compiled extra adds numba)"

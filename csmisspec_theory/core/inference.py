@@ -16,16 +16,19 @@ elements of a set and over the prior grid, so a posterior is the same to the las
 is computed alone (:func:`posterior`) or as one row of a batch (:func:`posterior_batch`), and
 however the batch is composed or chunked.
 
-Backends: ``"numpy"`` is the reference and the default; ``"numba"`` (the ``compiled`` extra,
+Backends: ``"numpy"`` is the reference; ``"numba"`` (the ``compiled`` extra,
 :mod:`~csmisspec_theory.core.compiled`) runs the same operations in compiled loops over the
-members only and gives the same bits. Pass ``backend=`` or set ``CSMISSPEC_DP_BACKEND=numba``,
-the variable that selects every compiled kernel of the package (:func:`default_backend`).
+members only and gives the same bits, and is the default whenever numba imports. Pass
+``backend=`` or set ``CSMISSPEC_DP_BACKEND`` (``numpy`` forces the reference), the variable that
+selects every compiled kernel of the package (:func:`default_backend`).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import os
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -84,12 +87,41 @@ BACKENDS = ("numpy", "numba")
 
 
 def default_backend() -> str:
-    """The backend of the compiled kernels: ``$CSMISSPEC_DP_BACKEND`` when set, else numpy.
+    """The backend of the compiled kernels: ``$CSMISSPEC_DP_BACKEND``, else numba, else numpy.
 
-    One choice for every kernel with a compiled twin: the gridworld DP, the correction tube's
-    DP and this module's posterior kernel.
+    The environment variable when set; else numba when it imports (the ``compiled`` extra); else the
+    numpy reference. One choice for every kernel with a compiled twin: the gridworld DP, the
+    correction tube's DP and this module's posterior kernel. Both backends give the same bits;
+    numba's compiled code is cached on disk, so only the first process compiles.
+    ``CSMISSPEC_DP_BACKEND=numpy`` forces the reference.
+
+    Examples:
+        >>> default_backend() in BACKENDS
+        True
     """
-    return os.environ.get("CSMISSPEC_DP_BACKEND", "numpy") or "numpy"
+    name = os.environ.get("CSMISSPEC_DP_BACKEND", "")
+    if name:
+        return name
+    return "numba" if _numba_imports() else "numpy"
+
+
+def _numba_imports() -> bool:
+    """Whether ``import numba`` works (tried once per process).
+
+    A ``None`` in ``sys.modules``, as a test sets to hide numba, counts as absent.
+    """
+    if "numba" in sys.modules:
+        return sys.modules["numba"] is not None
+    return _try_numba()
+
+
+@functools.cache
+def _try_numba() -> bool:
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 def _compiled(backend: str | None) -> bool:

@@ -181,8 +181,9 @@ def _forward(
 ) -> FloatArray:
     """The DP over the time-expanded graph: ``(M,)`` log-partitions (or max returns).
 
-    ``backend`` (``None``: ``$CSMISSPEC_DP_BACKEND`` or numpy): ``"numba"`` runs the compiled
-    twin, :func:`~csmisspec_theory.worlds.gridworld.compiled.tube_forward`.
+    ``backend`` (``None``: :func:`~csmisspec_theory.core.inference.default_backend`, numba when
+    it imports): ``"numba"`` runs the compiled twin,
+    :func:`~csmisspec_theory.worlds.gridworld.compiled.tube_forward`.
     """
     w = tube.world
     table = pred_table(w)
@@ -226,8 +227,9 @@ def log_partition(
 
     A log-sum-exp DP over the time-expanded graph restricted to the tube: ``O(H · S · 9 · M)``,
     whatever the number of members (which grows exponentially with the horizon). With
-    ``backend="numba"`` (or ``CSMISSPEC_DP_BACKEND=numba``; the ``compiled`` extra) the DP is
-    compiled, equal to the numpy reference within a few units in the last place.
+    ``backend="numba"`` (the default when numba, the ``compiled`` extra, imports; see
+    :func:`~csmisspec_theory.core.inference.default_backend`) the DP is compiled, equal to the
+    numpy reference within a few units in the last place.
 
     Raises:
         InvalidArgumentError: For bad ``thetas`` or ``beta`` (``β = inf`` is the max DP:

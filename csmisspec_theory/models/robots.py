@@ -32,8 +32,9 @@ class BoltzmannRobot:
         beta: Rationality ``β ≥ 0`` (``math.inf``: the argmax limit).
         backend: The posterior kernel's backend, a name in
             :data:`~csmisspec_theory.core.inference.BACKENDS` (``"numba"``: compiled, the
-            ``compiled`` extra); ``None``: ``$CSMISSPEC_DP_BACKEND`` or numpy. It changes the
-            speed, never a bit of a belief, so it takes no part in equality.
+            ``compiled`` extra); ``None``: :func:`~csmisspec_theory.core.inference.default_backend`
+            (numba when it imports). It changes the speed, never a bit of a belief, so it
+            takes no part in equality.
 
     Raises:
         InvalidArgumentError: For a bad ``beta`` or an unknown backend.

@@ -36,6 +36,7 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.core.choices import MisspecificationClass
+from csmisspec_theory.core.inference import default_backend
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.core.sampling import IndexPair, sample_tuples
 from csmisspec_theory.errors import require
@@ -342,6 +343,7 @@ def reproduce(
 
         timings["total"] = time.perf_counter() - t_all
         meta = metadata(config, theta_star, runs.setups, runs.goal_setup, timings)
+        meta["backend"] = default_backend()  # the kernels that ran: numba, or numpy's reference
         text = json.dumps(meta, indent=2, allow_nan=False) + "\n"
         (tmp / "metadata.json").write_text(text, encoding="utf-8")
         written = sorted(p.name for p in tmp.iterdir())

@@ -1,12 +1,13 @@
 """Compiled DPs of the gridworld (numba, the ``compiled`` extra; issue 15): the planner, the tube.
 
-``GridworldPlanner(world, backend="numba")`` (or ``CSMISSPEC_DP_BACKEND=numba``) uses it. One
-fused pass per step runs over states outside and parameters inside (``θ`` contiguous), and
-computes the same floating-point operations as the numpy reference (the rewards in
-``linear_rewards``' order, a maximum of the same values, then one addition), so the value
-tables are the same numbers and the shared rollout gives the same trajectories under SPEC §3's
-tie rule. Both stop early, exactly, once a value table repeats (the values are then
-stationary). For a rollout (``reach``) it skips the cells the start cannot reach in time.
+``GridworldPlanner(world, backend="numba")`` uses it, as does every planner by default when numba
+imports (``CSMISSPEC_DP_BACKEND=numpy`` forces the reference). One fused pass per step runs over
+states outside and parameters inside (``θ`` contiguous), and computes the same floating-point
+operations as the numpy reference (the rewards in ``linear_rewards``' order, a maximum of the same
+values, then one addition), so the value tables are the same numbers and the shared rollout gives
+the same trajectories under SPEC §3's tie rule. Both stop early, exactly, once a value table repeats
+(the values are then stationary). For a rollout (``reach``) it skips the cells the start cannot
+reach in time.
 
 :func:`tube_forward` is the correction tube's DP over the time-expanded graph
 (:func:`~csmisspec_theory.feedback.correction.log_partition`, ``tube_max``): its max programme

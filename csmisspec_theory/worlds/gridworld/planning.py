@@ -130,11 +130,12 @@ DP_BACKENDS: dict[str, DPBackend] = {"numpy": _numpy_dp}
 """The DP backends a :class:`GridworldPlanner` can use, by name.
 
 A backend fills the value tables in place (see ``_numpy_dp``); the rollout and its tie rule
-stay shared, so every backend gives the same trajectories. ``"numpy"`` is the reference and the
-default; ``"numba"`` (the ``compiled`` extra, :mod:`~csmisspec_theory.worlds.gridworld.compiled`)
-registers itself on first use. The default of :func:`planner_for` is the environment variable
-``CSMISSPEC_DP_BACKEND`` when set (:func:`default_backend`, the one choice of every compiled
-kernel: this DP, the correction tube's DP and the posterior kernel).
+stay shared, so every backend gives the same trajectories. ``"numpy"`` is the reference;
+``"numba"`` (the ``compiled`` extra, :mod:`~csmisspec_theory.worlds.gridworld.compiled`)
+registers itself on first use. The default of :func:`planner_for` is :func:`default_backend`:
+the environment variable ``CSMISSPEC_DP_BACKEND`` when set, else numba when it imports, else
+numpy (the one choice of every compiled kernel: this DP, the correction tube's DP and the
+posterior kernel).
 """
 
 
