@@ -1,8 +1,10 @@
 """Cold import time of ``import csmisspec_theory`` and the size of a core install (issue 10).
 
 Each timing is a fresh interpreter (``python -c``) that measures its own ``import`` with
-``time.perf_counter``; the figure printed is the median of the runs, beside ``import numpy``
-alone (the floor: the package needs it). The size is the ``site-packages`` of a fresh virtual
+``time.perf_counter``; the figures printed are the median and the best of the runs, beside
+``import numpy`` alone (the floor: the package needs it), and the package's cost over numpy's
+(target: at most 150 ms; issue 24). It also names any heavy library (networkx, matplotlib, …)
+that the import loaded: there should be none. The size is the ``site-packages`` of a fresh virtual
 environment holding the core wheel and its dependencies (numpy, networkx) only, pip and
 setuptools excluded.
 
@@ -22,19 +24,39 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def import_ms(module: str, python: str, runs: int) -> float:
+def import_ms(module: str, python: str, runs: int) -> list[float]:
+    """The import times of ``module`` in ``runs`` fresh interpreters (ms)."""
     code = (
         "import time; t = time.perf_counter(); import "
         + module
         + "; print((time.perf_counter() - t) * 1000)"
     )
-    times = [
+    return [
         float(
             subprocess.run([python, "-c", code], capture_output=True, text=True, check=True).stdout
         )
         for _ in range(runs)
     ]
-    return statistics.median(times)
+
+
+HEAVY = (
+    "networkx",
+    "matplotlib",
+    "sympy",
+    "hypothesis",
+    "click",
+    "rich",
+    "pandas",
+    "dask",
+    "numba",
+)
+
+
+def heavy_loaded(python: str) -> list[str]:
+    """The heavy libraries in ``sys.modules`` after ``import csmisspec_theory``."""
+    code = f"import sys, csmisspec_theory; print(*[m for m in {HEAVY!r} if m in sys.modules])"
+    done = subprocess.run([python, "-c", code], capture_output=True, text=True, check=True)
+    return done.stdout.split()
 
 
 def core_install_mb() -> tuple[float, list[str]]:
@@ -62,8 +84,15 @@ def main() -> None:
     python = sys.executable
     numpy_ms = import_ms("numpy", python, args.runs)
     package_ms = import_ms("csmisspec_theory", python, args.runs)
-    print(f"import numpy:            {numpy_ms:6.1f} ms (median of {args.runs} fresh processes)")
-    print(f"import csmisspec_theory: {package_ms:6.1f} ms (target: under 150 ms)")
+    for name, ms in (("numpy", numpy_ms), ("csmisspec_theory", package_ms)):
+        print(
+            f"import {name + ':':18} {statistics.median(ms):6.1f} ms median, {min(ms):6.1f} ms best"
+            f" ({args.runs} fresh processes)"
+        )
+    over = statistics.median(package_ms) - statistics.median(numpy_ms)
+    best = min(package_ms) - min(numpy_ms)
+    print(f"over numpy's own:        {over:6.1f} ms median, {best:6.1f} ms best (target: ≤ 150 ms)")
+    print("heavy libraries loaded: ", ", ".join(heavy_loaded(python)) or "none")
     if args.size:
         mb, tops = core_install_mb()
         print(f"core install: {mb:.0f} MB of site-packages (target: under 120 MB)")

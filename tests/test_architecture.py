@@ -10,6 +10,8 @@ layer and the layers below, never one above (the package's ``__init__`` re-expor
 from __future__ import annotations
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -123,3 +125,29 @@ def test_no_private_name_crosses_a_module() -> None:
                     if a.name.startswith("_") and not a.name.endswith("__")
                 ]
                 assert not private, f"{path.relative_to(PACKAGE)} imports {private}"
+
+
+HEAVY_IMPORTS = (
+    "networkx",
+    "matplotlib",
+    "sympy",
+    "hypothesis",
+    "click",
+    "rich",
+    "pandas",
+    "dask",
+    "numba",
+)
+"""Libraries ``import csmisspec_theory`` must not load: each is paid for on first use only."""
+
+
+def test_importing_the_package_loads_none_of_the_heavy_libraries() -> None:
+    """A fresh interpreter's ``import csmisspec_theory`` leaves them out of ``sys.modules``."""
+    code = (
+        "import sys, csmisspec_theory; "
+        f"print(' '.join(m for m in {HEAVY_IMPORTS!r} if m in sys.modules))"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=PACKAGE.parent
+    )
+    assert done.stdout.split() == []

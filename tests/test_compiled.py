@@ -9,6 +9,8 @@ mask fast path. The whole property suite also runs with ``CSMISSPEC_DP_BACKEND=n
 from __future__ import annotations
 
 import math
+import os
+import subprocess
 import sys
 
 import numpy as np
@@ -329,3 +331,22 @@ def test_the_version_names_the_backend(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setitem(sys.modules, "numba", None)
     output = CliRunner().invoke(main, ["--version"]).output
     assert output.splitlines()[1] == "backend: numpy (the reference; the compiled extra adds numba)"
+
+
+@needs_numba
+def test_by_default_a_small_posterior_runs_in_numpy_and_a_large_batch_in_numba() -> None:
+    """A single posterior does not pay numba's start-up; a large batch is compiled."""
+    code = (
+        "import sys, numpy as np, csmisspec_theory as cs\n"
+        "prior = cs.Prior([[1.0], [-1.0]])\n"
+        "cs.posterior([[0.0], [1.0]], 1, prior)\n"
+        "print('numba' in sys.modules)\n"
+        "big = cs.Prior(np.linspace(-1, 1, 256)[:, None])\n"
+        "cs.posterior_values_batch(np.zeros((256, 9)), np.ones((40, 9), bool), [0] * 40, big)\n"
+        "print('numba' in sys.modules)\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "CSMISSPEC_DP_BACKEND"}
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env
+    )
+    assert done.stdout.split() == ["False", "True"]

@@ -25,16 +25,15 @@ selects every compiled kernel of the package (:func:`default_backend`).
 
 from __future__ import annotations
 
-import functools
 import math
 import os
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
+from csmisspec_theory.core.backends import BACKEND_VARIABLE, BACKENDS, default_backend
 from csmisspec_theory.core.beliefs import (
     Belief,
     BeliefBatch,
@@ -79,54 +78,18 @@ ARGMAX_TOL = TIE_TOL
 """Values within this of the maximum count as maximisers (``β = +inf``); the package's one tie
 tolerance, :data:`csmisspec_theory.validation.TIE_TOL`."""
 
-# Bytes of the largest (chunk, K, n) temporary that posterior_batch allocates.
-_CHUNK_BYTES = 2**20
-
-BACKENDS = ("numpy", "numba")
-"""The kernel backends: ``"numpy"`` (the reference) and ``"numba"`` (compiled, the same bits)."""
+_CHUNK_BYTES = 2**20  # bytes of the largest (chunk, K, n) temporary of posterior_batch
+_SMALL_BATCH = 2**16  # posterior batches below this many values (P·K·n): numpy by default
 
 
-def default_backend() -> str:
-    """The backend of the compiled kernels: ``$CSMISSPEC_DP_BACKEND``, else numba, else numpy.
+def _compiled(backend: str | None, work: int | None = None) -> bool:
+    """Whether ``backend`` (``None``: :func:`default_backend`) is the compiled one.
 
-    The environment variable when set; else numba when it imports (the ``compiled`` extra); else the
-    numpy reference. One choice for every kernel with a compiled twin: the gridworld DP, the
-    correction tube's DP and this module's posterior kernel. Both backends give the same bits;
-    numba's compiled code is cached on disk, so only the first process compiles.
-    ``CSMISSPEC_DP_BACKEND=numpy`` forces the reference.
-
-    Examples:
-        >>> default_backend() in BACKENDS
-        True
+    By default a batch of fewer than ``_SMALL_BATCH`` values (``work``) runs in numpy: the
+    same bits, without numba's start-up (about 0.4 s a process) for a single posterior.
     """
-    name = os.environ.get("CSMISSPEC_DP_BACKEND", "")
-    if name:
-        return name
-    return "numba" if _numba_imports() else "numpy"
-
-
-def _numba_imports() -> bool:
-    """Whether ``import numba`` works (tried once per process).
-
-    A ``None`` in ``sys.modules``, as a test sets to hide numba, counts as absent.
-    """
-    if "numba" in sys.modules:
-        return sys.modules["numba"] is not None
-    return _try_numba()
-
-
-@functools.cache
-def _try_numba() -> bool:
-    try:
-        import numba  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-def _compiled(backend: str | None) -> bool:
-    """Whether ``backend`` (``None``: :func:`default_backend`) is the compiled one."""
-    name = default_backend() if backend is None else backend
+    small = work is not None and work < _SMALL_BATCH and not os.environ.get(BACKEND_VARIABLE)
+    name = ("numpy" if small else default_backend()) if backend is None else backend
     if name not in BACKENDS:
         raise InvalidArgumentError(f"backend must be one of {list(BACKENDS)}, got {name!r}")
     return name == "numba"
@@ -314,8 +277,9 @@ def posterior_batch(
             must be true.
         prior: The prior (dimension ``d``).
         beta: Rationality, as in :func:`posterior`.
-        backend: A name in :data:`BACKENDS`; ``None``: :func:`default_backend`. It changes the
-            speed, never a bit of the result.
+        backend: A name in :data:`BACKENDS`; ``None``: :func:`default_backend` (numpy for a
+            batch of fewer than 65,536 values unless the environment variable names numba).
+            It changes the speed, never a bit of the result.
 
     Returns:
         A :class:`BeliefBatch` with ``.probs`` of shape ``(P, K)``.
@@ -398,8 +362,8 @@ def posterior_values_batch(
     n = rewards.shape[1]
     m, c = _check_cases(members, chosen, n)
     b = check_beta(beta)
-    name = "numba" if _compiled(backend) else "numpy"
     P, K = m.shape[0], prior.k
+    name = "numba" if _compiled(backend, P * K * n) else "numpy"
     if b == 0.0:
         probs = np.broadcast_to(prior.weights, (P, K)).copy()
         return BeliefBatch(readonly(probs), prior.thetas)

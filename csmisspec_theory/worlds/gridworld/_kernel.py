@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import networkx as nx
 import numpy as np
 import numpy.typing as npt
 
@@ -77,6 +76,8 @@ def depths(world: Gridworld) -> IntArray:
 
     A state the start never reaches gets ``world.n_states``, beyond every reach.
     """
+    import networkx as nx  # on first use: ``import csmisspec_theory`` does not pay for it
+
     lengths = nx.single_source_shortest_path_length(world.graph, world.start)
     depth = np.full(world.n_states, world.n_states, dtype=np.intp)
     for cell, d in lengths.items():
