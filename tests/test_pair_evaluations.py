@@ -1,14 +1,19 @@
-"""evaluate_pairs' result: a lazy read-only sequence, and its stacked-mask fast path."""
+"""evaluate_pairs' result: a lazy read-only sequence; its stacked-mask and index-list fast paths."""
 
 from __future__ import annotations
 
+from unittest import mock
+
 import numpy as np
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 import csmisspec_theory as cs
+from csmisspec_theory.core.masks import index_set_masks
 from csmisspec_theory.core.results import PairEvaluations
 from csmisspec_theory.errors import InvalidArgumentError, InvalidTypeError
-from csmisspec_theory.feedback import evaluate_masks, evaluate_pairs
+from csmisspec_theory.feedback import demonstration, evaluate_masks, evaluate_pairs
 
 
 @pytest.fixture(scope="module")
@@ -83,3 +88,94 @@ def test_objects_need_the_kept_beliefs(setting) -> None:  # type: ignore[no-unty
     batch = evaluate_masks(world, master, robot, human, star, prior, keep_probs=False)
     with pytest.raises(InvalidArgumentError, match="keep_probs=False"):
         batch.objects(master)
+
+
+def _tiny():  # type: ignore[no-untyped-def]
+    world = cs.Gridworld(np.array([[0, 0.5, 0], [0, 1, 0], [0, 0, 0]]), horizon=4)
+    prior = cs.circle_prior(36)
+    return world, prior, cs.default_theta_star(36), cs.master_choice_set(world, prior)
+
+
+TINY = _tiny()
+N = len(TINY[3])
+
+
+def valid_sides(n: int = N) -> st.SearchStrategy[object]:
+    """A valid set of master indices in any accepted form (a mask, a list, a tuple, a range…)."""
+    members = st.sets(st.integers(0, n - 1), min_size=1)
+    return st.one_of(
+        members.map(sorted),
+        members.map(lambda m: tuple(sorted(m, reverse=True))),
+        members.map(frozenset),
+        members.map(lambda m: [np.int64(i) for i in m]),
+        st.integers(1, n).map(range),
+        members.map(lambda m: np.isin(np.arange(n), list(m))),
+    )
+
+
+def any_sides(n: int = N) -> st.SearchStrategy[object]:
+    """Mostly valid sides (3 in 4), and each way a side can be wrong."""
+    wrong = st.one_of(
+        st.just([]),
+        st.just([1, 1]),
+        st.just([n]),
+        st.just(np.zeros(n, dtype=bool)),
+        st.just(np.ones(n + 1, dtype=bool)),
+        st.lists(st.integers(-2, n + 1), min_size=1, max_size=4),  # out of range, repeated
+        st.just([0, True]),
+        st.just([0.0]),
+        st.just("01"),
+        st.just(7),
+        st.just([2**70]),
+        st.just(np.array([0, 1])),
+    )
+    return st.integers(0, 3).flatmap(lambda k: wrong if k == 0 else valid_sides(n))
+
+
+def _outcome(pairs: list[object]) -> object:
+    """What evaluate_pairs does with ``pairs``: its arrays, or the error's type and message."""
+    world, prior, star, master = TINY
+    try:
+        out = evaluate_pairs(world, master, pairs, star, prior)
+    except Exception as error:  # the error itself is the outcome compared
+        return type(error), str(error)
+    batch = out.batch if len(out) else None
+    if batch is None:
+        return []
+    return [
+        batch.regret.tolist(),
+        batch.entropy_change.tolist(),
+        batch.classification.code.tolist(),
+    ]
+
+
+@given(
+    st.lists(
+        st.tuples(any_sides(), any_sides()).flatmap(
+            lambda pair: st.sampled_from([pair, list(pair)])
+        ),
+        max_size=5,
+    )
+)
+def test_index_lists_parsed_at_once_give_todays_results_and_first_error(pairs) -> None:  # type: ignore[no-untyped-def]
+    """The vectorised parse changes nothing: the same numbers, or the same first error."""
+    fast = _outcome(pairs)
+    with mock.patch.object(demonstration, "index_set_masks", return_value=None):
+        reference = _outcome(pairs)  # every side parsed one by one, in order
+    assert fast == reference
+
+
+@given(st.lists(valid_sides(), min_size=1, max_size=8))
+def test_index_set_masks_are_the_members(sets) -> None:  # type: ignore[no-untyped-def]
+    masks = index_set_masks(sets, N)
+    assert masks is not None
+    for mask, side in zip(masks, sets, strict=True):
+        members = np.flatnonzero(side) if isinstance(side, np.ndarray) else [int(i) for i in side]
+        assert mask.tolist() == [c in set(members) for c in range(N)]
+
+
+@pytest.mark.parametrize(
+    "bad", [[0, 0], [N], [-1], [True], [0.0], "0", np.array([0]), np.ones(N + 1, dtype=bool)]
+)
+def test_index_set_masks_leave_every_invalid_side_to_the_careful_parse(bad: object) -> None:
+    assert index_set_masks([[0], bad], N) is None

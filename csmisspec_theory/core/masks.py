@@ -7,9 +7,10 @@ ingredients for feedback types whose sets are implicit.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import itertools
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass
-from typing import TypeVar
+from typing import TypeVar, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -33,6 +34,7 @@ __all__ = [
     "classification_from_parts",
     "classify_masks",
     "classify_subset_pairs",
+    "index_set_masks",
 ]
 
 T = TypeVar("T")
@@ -411,3 +413,59 @@ class _SubsetTables:
 
 _FLAT_CODES = _CODE_TABLE.reshape(-1)
 """``_CODE_TABLE`` flattened: the code of (inside, relation, optimum) at one integer index."""
+
+
+_INDEX_COLLECTIONS = (list, tuple, range, set, frozenset)
+"""The types of the index collections :func:`index_set_masks` reads at once."""
+
+
+def index_set_masks(sets: Sequence[object], n: int) -> npt.NDArray[np.bool_] | None:
+    """``(S, n)`` membership masks of ``S`` sets, all parsed at once, or ``None``.
+
+    Each set is an ``(n,)`` boolean mask, taken as is, or a list, tuple, range or set of
+    distinct integer indices in ``[0, n)``. Every index of every set is read in one pass: the
+    types once over the flat list, then one conversion, one range check and one duplicate check
+    for all of them. Emptiness is left to the caller. ``None`` when any set is something else
+    or breaks a rule (a wrong type, an index out of range or repeated, a mask of another shape):
+    the caller then parses the sets one by one to name the first error, as its message must.
+
+    Args:
+        sets: The sets.
+        n: The size of the master set.
+
+    Returns:
+        The masks, or ``None``.
+
+    Examples:
+        >>> index_set_masks([[2, 0], range(1), np.array([False, True, False])], 3).tolist()
+        [[True, False, True], [True, False, False], [False, True, False]]
+        >>> index_set_masks([[0, 0]], 3) is None  # a repeated index: parse one by one
+        True
+    """
+    masks = np.zeros((len(sets), n), dtype=bool)
+    listed: Sequence[int] = range(len(sets))
+    if not set(map(type, sets)).issubset(_INDEX_COLLECTIONS):  # some masks, or worse
+        listed = []
+        for s, spec in enumerate(sets):
+            if type(spec) in _INDEX_COLLECTIONS:
+                listed.append(s)
+            elif type(spec) is np.ndarray and spec.dtype == np.bool_ and spec.shape == (n,):
+                masks[s] = spec
+            else:
+                return None
+    chosen = cast("list[Collection[object]]", [sets[s] for s in listed])
+    flat: list[object] = list(itertools.chain.from_iterable(chosen))
+    if not all(t is int or issubclass(t, np.integer) for t in set(map(type, flat))):
+        return None  # bool (a subclass of int), floats, strings: the careful parse refuses them
+    try:
+        values = np.array(flat, dtype=np.intp)
+    except OverflowError:
+        return None
+    if values.size and (values.min() < 0 or values.max() >= n):
+        return None
+    lengths = np.fromiter(map(len, chosen), dtype=np.intp, count=len(chosen))
+    keys = np.repeat(np.array(listed, dtype=np.intp) * n, lengths) + values  # flat positions
+    if keys.size > 1 and bool((np.diff(np.sort(keys)) == 0).any()):
+        return None
+    masks.ravel()[keys] = True
+    return masks

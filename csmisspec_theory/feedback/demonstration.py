@@ -27,6 +27,7 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import Prior, linear_rewards
 from csmisspec_theory.core.choices import classify
+from csmisspec_theory.core.masks import index_set_masks
 from csmisspec_theory.core.pipeline import ChoiceProblem, evaluate
 from csmisspec_theory.core.results import EvaluationBatch, PairEvaluation
 from csmisspec_theory.errors import CsMisspecError, InvalidArgumentError, InvalidTypeError
@@ -179,13 +180,20 @@ def _pair_masks(pairs: Sequence[Any], n: int) -> tuple[BoolArray, BoolArray]:
     """``(P, n)`` robot and human masks of :func:`evaluate_pairs`' pairs.
 
     A side given as a boolean mask of shape ``(n,)`` is taken as is (no Python work per
-    element) and checked for emptiness afterwards, for all pairs at once; any other side is
-    parsed by :func:`_rows`. The error raised is the one met first when checking every side in
-    order, robot before human, as if each were parsed alone.
+    element) and checked for emptiness afterwards, for all pairs at once; index lists are
+    parsed all at once too (:func:`~csmisspec_theory.core.masks.index_set_masks`). Only when
+    some side is invalid or of another kind is every side parsed by :func:`_rows`, in order.
+    The error raised is the one met first when checking every side in order, robot before
+    human, as if each were parsed alone.
     """
     stacked = _stacked_masks(pairs, n)
     if stacked is not None:
         return _refuse_empty(stacked[:, 0], stacked[:, 1], n)
+    if all(type(pair) in (tuple, list) and len(pair) == 2 for pair in pairs):
+        # Every index of every side at once; None: some side is not valid, parse one by one.
+        masks = index_set_masks([side for pair in pairs for side in pair], n)
+        if masks is not None:
+            return _refuse_empty(masks[0::2], masks[1::2], n)
     robot: list[BoolArray] = []
     human: list[BoolArray] = []
     try:
