@@ -6,7 +6,9 @@ with C_H a random subset and C_R a random subset that contains the human's choic
 backend (``CSMISSPEC_DP_BACKEND``: numpy, the reference, or numba, compiled: the DP and the
 posterior kernel) is timed in one run, best of 3, for the object path (``evaluate_pairs``:
 masks in, a sequence of one ``PairEvaluation`` per pair out, each built on first access, with
-the extra time of looking at every one of them) and the array path (``evaluate_masks``).
+the extra time of looking at every one of them), the same with each side given as a list of
+master indices (SPEC §5's form; target with numba: ≥ 150,000 pairs/s for the 20,000 pairs of
+≤ 9 elements of K = 72, issue 24) and the array path (``evaluate_masks``).
 Then the compiled kernels' first-call time: a fresh process with an empty numba cache
 (``NUMBA_CACHE_DIR``), then a second process that loads the cache, and the cache hits and
 misses the second one counted (misses 0: nothing compiled). The other benchmarks reuse
@@ -157,6 +159,8 @@ def time_backend(
     robot = np.array([r for r, _ in pairs])
     human = np.array([h for _, h in pairs])
     objects = best_of(functools.partial(evaluate_pairs, world, master, pairs, theta_star, prior))
+    lists = [(np.flatnonzero(r).tolist(), np.flatnonzero(h).tolist()) for r, h in pairs]
+    listed = best_of(functools.partial(evaluate_pairs, world, master, lists, theta_star, prior))
     kept = evaluate_masks(world, master, robot, human, theta_star, prior)
     # The objects are built on first access: the cost of looking at every one of them.
     building = best_of(lambda: list(kept.objects(master)))
@@ -168,6 +172,7 @@ def time_backend(
     return (
         f"evaluate_pairs (objects) {len(pairs) / objects:9,.0f} pairs/s ({objects:.3f} s; "
         f"touching every PairEvaluation, built on first access, adds {building:.3f} s); "
+        f"with index lists (SPEC §5's form) {len(pairs) / listed:9,.0f} pairs/s; "
         f"evaluate_masks (arrays) {len(pairs) / arrays:9,.0f} pairs/s"
     )
 
