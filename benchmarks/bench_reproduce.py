@@ -60,8 +60,10 @@ def run(
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "results"
         start = time.perf_counter()
-        subprocess.run([*command, "reproduce", "--out", str(out), *args], check=True,
-                       stdout=subprocess.DEVNULL, env=env)  # fmt: skip
+        done = subprocess.run([*command, "reproduce", "--out", str(out), *args],
+                              capture_output=True, text=True, env=env)  # fmt: skip
+        if done.returncode:
+            sys.exit(f"reproduce failed:\n{done.stderr}")
         wall = time.perf_counter() - start
         meta: dict[str, object] = json.loads((out / "metadata.json").read_text())
     return wall, meta
