@@ -52,6 +52,7 @@ CHILD = """
 import json, os, time
 import numpy as np
 import csmisspec_theory as cs
+os.environ["CSMISSPEC_DP_BACKEND"] = "numpy"  # numba is the default when installed
 {setup}
 os.environ["CSMISSPEC_DP_BACKEND"] = "numba"
 start = time.perf_counter()

@@ -13,6 +13,7 @@ from __future__ import annotations
 import contextlib
 import functools
 import io
+import os
 import warnings
 
 import numpy as np
@@ -75,6 +76,7 @@ def compiled_against(world: Gridworld, thetas: npt.NDArray[np.float64], baseline
 def main() -> None:
     import mdptoolbox.mdp
 
+    os.environ["CSMISSPEC_DP_BACKEND"] = "numpy"  # the reference's figures (numba: below)
     world = paper_gridworlds()[0]
     start = world.state_index(world.start)
     print(f"world: {world}")
