@@ -9,9 +9,10 @@ default run with the numpy backend (``CSMISSPEC_DP_BACKEND=numpy``); then the de
 at each lower level of numpy's SIMD dispatch that the machine has (``NPY_DISABLE_CPU_FEATURES``
 set in the child to the features above that level), so a speed that holds only on one CPU
 family shows. ``--quick``: the default run only, at each level. The targets: the default run
-(10,000 tuples per class) in ≤ 10 s on a 2-core machine at every level (issue 24) and ≤ 300 MB
-peak memory (issue 15). Prints the wall time, the peak resident memory of the child process,
-the backend and the per-stage timings that the run records in ``metadata.json``.
+(10,000 tuples per class) in ≤ 10 s on a 2-core machine at every level (issue 24) and ≤ 300 MB peak
+memory (issue 15). Prints the wall time, the child's CPU time (user + system: about what the wall
+time is on an idle machine), the peak resident memory of the child process, the backend and the
+per-stage timings that the run records in ``metadata.json``.
 """
 
 from __future__ import annotations
@@ -55,21 +56,24 @@ def simd_levels() -> list[tuple[str, str]]:
 
 def run(
     command: list[str], args: list[str], env: dict[str, str]
-) -> tuple[float, dict[str, object]]:
-    """Wall time and ``metadata.json`` of one reproduction in a fresh process."""
+) -> tuple[float, float, dict[str, object]]:
+    """Wall time, CPU time (user + system) and ``metadata.json`` of one reproduction."""
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "results"
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         start = time.perf_counter()
         done = subprocess.run([*command, "reproduce", "--out", str(out), *args],
                               capture_output=True, text=True, env=env)  # fmt: skip
         if done.returncode:
             sys.exit(f"reproduce failed:\n{done.stderr}")
         wall = time.perf_counter() - start
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
         meta: dict[str, object] = json.loads((out / "metadata.json").read_text())
-    return wall, meta
+    return wall, cpu, meta
 
 
-def report(label: str, wall: float, meta: dict[str, object]) -> None:
+def report(label: str, wall: float, cpu: float, meta: dict[str, object]) -> None:
     # ru_maxrss of the children: the largest peak among the runs so far (KiB on Linux), so the
     # runs go from the smallest to the largest.
     peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
@@ -77,7 +81,10 @@ def report(label: str, wall: float, meta: dict[str, object]) -> None:
     assert isinstance(stages, dict)
     detail = ", ".join(f"{name} {sec:.2f}" for name, sec in stages.items() if name != "total")
     backend = meta.get("backend", "?")
-    print(f"{label}: {wall:.2f} s wall in a fresh process, peak memory {peak:.0f} MB, {backend}")
+    print(
+        f"{label}: {wall:.2f} s wall in a fresh process ({cpu:.2f} s CPU, about the wall"
+        f" time on an idle machine), peak memory {peak:.0f} MB, backend {backend}"
+    )
     print(f"    stages (s): {detail}")
 
 
