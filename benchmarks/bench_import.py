@@ -1,7 +1,8 @@
 """Cold import time of ``import csmisspec_theory`` and the size of a core install (issue 10).
 
 Each timing is a fresh interpreter (``python -c``) that measures its own ``import`` with
-``time.perf_counter``; the figures printed are the median and the best of the runs, beside
+``time.perf_counter`` (and its CPU time, ``time.process_time``: steadier on a shared
+machine); the figures printed are the median and the best of the runs, beside
 ``import numpy`` alone (the floor: the package needs it), and the package's cost over numpy's
 (target: at most 150 ms; issue 24). It also names any heavy library (networkx, matplotlib, …)
 that the import loaded: there should be none. The size is the ``site-packages`` of a fresh virtual
@@ -24,19 +25,20 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 
 
-def import_ms(module: str, python: str, runs: int) -> list[float]:
-    """The import times of ``module`` in ``runs`` fresh interpreters (ms)."""
+def import_ms(module: str, python: str, runs: int) -> tuple[list[float], list[float]]:
+    """The wall and CPU times of ``import module`` in ``runs`` fresh interpreters (ms)."""
     code = (
-        "import time; t = time.perf_counter(); import "
+        "import time; t, c = time.perf_counter(), time.process_time(); import "
         + module
-        + "; print((time.perf_counter() - t) * 1000)"
+        + "; print((time.perf_counter() - t) * 1000, (time.process_time() - c) * 1000)"
     )
-    return [
-        float(
-            subprocess.run([python, "-c", code], capture_output=True, text=True, check=True).stdout
-        )
-        for _ in range(runs)
-    ]
+    walls, cpus = [], []
+    for _ in range(runs):
+        out = subprocess.run([python, "-c", code], capture_output=True, text=True, check=True)
+        wall, cpu = out.stdout.split()
+        walls.append(float(wall))
+        cpus.append(float(cpu))
+    return walls, cpus
 
 
 HEAVY = (
@@ -82,16 +84,23 @@ def main() -> None:
     parser.add_argument("--size", action="store_true", help="also measure a core install's size")
     args = parser.parse_args()
     python = sys.executable
-    numpy_ms = import_ms("numpy", python, args.runs)
-    package_ms = import_ms("csmisspec_theory", python, args.runs)
-    for name, ms in (("numpy", numpy_ms), ("csmisspec_theory", package_ms)):
+    numpy_ms, numpy_cpu = import_ms("numpy", python, args.runs)
+    package_ms, package_cpu = import_ms("csmisspec_theory", python, args.runs)
+    median = statistics.median
+    for name, ms, cpu in (
+        ("numpy", numpy_ms, numpy_cpu),
+        ("csmisspec_theory", package_ms, package_cpu),
+    ):
         print(
-            f"import {name + ':':18} {statistics.median(ms):6.1f} ms median, {min(ms):6.1f} ms best"
-            f" ({args.runs} fresh processes)"
+            f"import {name + ':':18} {median(ms):6.1f} ms median, {min(ms):6.1f} ms best, "
+            f"{median(cpu):6.1f} ms CPU ({args.runs} fresh processes)"
         )
-    over = statistics.median(package_ms) - statistics.median(numpy_ms)
-    best = min(package_ms) - min(numpy_ms)
-    print(f"over numpy's own:        {over:6.1f} ms median, {best:6.1f} ms best (target: ≤ 150 ms)")
+    over, best = median(package_ms) - median(numpy_ms), min(package_ms) - min(numpy_ms)
+    over_cpu = median(package_cpu) - median(numpy_cpu)
+    print(
+        f"over numpy's own:        {over:6.1f} ms median, {best:6.1f} ms best, {over_cpu:6.1f} ms "
+        "CPU (target: ≤ 150 ms; on a shared machine the CPU time is the steadier figure)"
+    )
     print("heavy libraries loaded: ", ", ".join(heavy_loaded(python)) or "none")
     if args.size:
         mb, tops = core_install_mb()
