@@ -2,13 +2,15 @@
 
 The planner's DP and rollout, the posterior kernel (bit-identical, ties included), the
 correction tube's DPs (the max DP the same numbers, the log-sum-exp within 1e-12 relative to
-``max(1, |value|)``), the backend choice, and ``evaluate_pairs``' mask fast path. The whole
-property suite also runs with ``CSMISSPEC_DP_BACKEND=numba`` in CI.
+``max(1, |value|)``), the backend choice (numba whenever it imports), and ``evaluate_pairs``'
+mask fast path. The whole property suite also runs with ``CSMISSPEC_DP_BACKEND=numpy`` in CI.
 """
 
 from __future__ import annotations
 
 import math
+import os
+import subprocess
 import sys
 
 import numpy as np
@@ -22,6 +24,7 @@ import csmisspec_theory.core
 from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.core.inference import (
     boltzmann_log_likelihoods,
+    default_backend,
     normalise_log_likelihoods,
     posterior_values_batch,
 )
@@ -223,6 +226,25 @@ def test_without_numba_the_compiled_backend_names_the_extra(
     assert posterior_values_batch([[0.0]], [[True]], [0], Prior([[1.0]])).probs.tolist() == [[1.0]]
 
 
+@pytest.mark.parametrize("numba_imports", [pytest.param(True, marks=needs_numba), False])
+def test_the_default_backend_is_numba_when_it_imports_and_the_variable_overrides_it(
+    monkeypatch: pytest.MonkeyPatch, numba_imports: bool
+) -> None:
+    if not numba_imports:
+        monkeypatch.setitem(sys.modules, "numba", None)  # import numba now fails
+    monkeypatch.delenv("CSMISSPEC_DP_BACKEND", raising=False)
+    assert default_backend() == ("numba" if numba_imports else "numpy")
+    world = cs.Gridworld(np.zeros((2, 2)), horizon=3)
+    assert GridworldPlanner(world).backend == default_backend()
+    for name in ("numpy", "numba"):
+        monkeypatch.setenv("CSMISSPEC_DP_BACKEND", name)
+        assert default_backend() == name
+    monkeypatch.setenv("CSMISSPEC_DP_BACKEND", "numpy")  # forces the reference
+    assert GridworldPlanner(world).backend == "numpy"
+    monkeypatch.setenv("CSMISSPEC_DP_BACKEND", "")  # empty: unset
+    assert default_backend() == ("numba" if numba_imports else "numpy")
+
+
 def _centre(world: cs.Gridworld, actions: list[int]) -> cs.Trajectory:
     """The episode that plays ``actions`` from the start, cut at the goal."""
     succ, goal = world.successor_table(), world.state_index(world.goal)
@@ -290,3 +312,41 @@ def test_evaluate_pairs_raises_the_first_error_in_pair_order() -> None:
         evaluate_pairs(world, master, [(full, full), (full, empty), (empty, full)], ts, prior)
     with pytest.raises(cs.InvalidArgumentError, match=r"pairs\[0\] robot set: a membership"):
         evaluate_pairs(world, master, [(np.ones(n + 1, dtype=bool), full)], ts, prior)
+
+
+def test_the_version_names_the_backend(monkeypatch: pytest.MonkeyPatch) -> None:
+    pytest.importorskip("click")
+    from click.testing import CliRunner
+
+    from csmisspec_theory.cli import main
+
+    monkeypatch.setenv("CSMISSPEC_DP_BACKEND", "numpy")
+    result = CliRunner().invoke(main, ["--version"])
+    assert result.exit_code == 0
+    assert result.output.splitlines() == [
+        f"csmisspec, version {cs.__version__}",
+        "backend: numpy (set by CSMISSPEC_DP_BACKEND)",
+    ]
+    monkeypatch.setenv("CSMISSPEC_DP_BACKEND", "")
+    monkeypatch.setitem(sys.modules, "numba", None)
+    output = CliRunner().invoke(main, ["--version"]).output
+    assert output.splitlines()[1] == "backend: numpy (the reference; the compiled extra adds numba)"
+
+
+@needs_numba
+def test_by_default_a_small_posterior_runs_in_numpy_and_a_large_batch_in_numba() -> None:
+    """A single posterior does not pay numba's start-up; a large batch is compiled."""
+    code = (
+        "import sys, numpy as np, csmisspec_theory as cs\n"
+        "prior = cs.Prior([[1.0], [-1.0]])\n"
+        "cs.posterior([[0.0], [1.0]], 1, prior)\n"
+        "print('numba' in sys.modules)\n"
+        "big = cs.Prior(np.linspace(-1, 1, 256)[:, None])\n"
+        "cs.posterior_values_batch(np.zeros((256, 9)), np.ones((40, 9), bool), [0] * 40, big)\n"
+        "print('numba' in sys.modules)\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "CSMISSPEC_DP_BACKEND"}
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, env=env
+    )
+    assert done.stdout.split() == ["False", "True"]

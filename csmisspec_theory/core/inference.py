@@ -16,10 +16,11 @@ elements of a set and over the prior grid, so a posterior is the same to the las
 is computed alone (:func:`posterior`) or as one row of a batch (:func:`posterior_batch`), and
 however the batch is composed or chunked.
 
-Backends: ``"numpy"`` is the reference and the default; ``"numba"`` (the ``compiled`` extra,
+Backends: ``"numpy"`` is the reference; ``"numba"`` (the ``compiled`` extra,
 :mod:`~csmisspec_theory.core.compiled`) runs the same operations in compiled loops over the
-members only and gives the same bits. Pass ``backend=`` or set ``CSMISSPEC_DP_BACKEND=numba``,
-the variable that selects every compiled kernel of the package (:func:`default_backend`).
+members only and gives the same bits, and is the default whenever numba imports. Pass
+``backend=`` or set ``CSMISSPEC_DP_BACKEND`` (``numpy`` forces the reference), the variable that
+selects every compiled kernel of the package (:func:`default_backend`).
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from csmisspec_theory.core.backends import BACKEND_VARIABLE, BACKENDS, default_backend
 from csmisspec_theory.core.beliefs import (
     Belief,
     BeliefBatch,
@@ -77,25 +79,18 @@ ARGMAX_TOL = TIE_TOL
 """Values within this of the maximum count as maximisers (``β = +inf``); the package's one tie
 tolerance, :data:`csmisspec_theory.validation.TIE_TOL`."""
 
-# Bytes of the largest (chunk, K, n) temporary that posterior_batch allocates.
-_CHUNK_BYTES = 2**20
-
-BACKENDS = ("numpy", "numba")
-"""The kernel backends: ``"numpy"`` (the reference) and ``"numba"`` (compiled, the same bits)."""
+_CHUNK_BYTES = 2**20  # bytes of the largest (chunk, K, n) temporary of posterior_batch
+_SMALL_BATCH = 2**16  # posterior batches below this many values (P·K·n): numpy by default
 
 
-def default_backend() -> str:
-    """The backend of the compiled kernels: ``$CSMISSPEC_DP_BACKEND`` when set, else numpy.
+def _compiled(backend: str | None, work: int | None = None) -> bool:
+    """Whether ``backend`` (``None``: :func:`default_backend`) is the compiled one.
 
-    One choice for every kernel with a compiled twin: the gridworld DP, the correction tube's
-    DP and this module's posterior kernel.
+    By default a batch of fewer than ``_SMALL_BATCH`` values (``work``) runs in numpy: the
+    same bits, without numba's start-up (about 0.4 s a process) for a single posterior.
     """
-    return os.environ.get("CSMISSPEC_DP_BACKEND", "numpy") or "numpy"
-
-
-def _compiled(backend: str | None) -> bool:
-    """Whether ``backend`` (``None``: :func:`default_backend`) is the compiled one."""
-    name = default_backend() if backend is None else backend
+    small = work is not None and work < _SMALL_BATCH and not os.environ.get(BACKEND_VARIABLE)
+    name = ("numpy" if small else default_backend()) if backend is None else backend
     if name not in BACKENDS:
         raise InvalidArgumentError(f"backend must be one of {list(BACKENDS)}, got {name!r}")
     return name == "numba"
@@ -228,8 +223,9 @@ def posterior_batch(
             must be true.
         prior: The prior (dimension ``d``).
         beta: Rationality, as in :func:`posterior`.
-        backend: A name in :data:`BACKENDS`; ``None``: :func:`default_backend`. It changes the
-            speed, never a bit of the result.
+        backend: A name in :data:`BACKENDS`; ``None``: :func:`default_backend` (numpy for a
+            batch of fewer than 65,536 values unless the environment variable names numba).
+            It changes the speed, never a bit of the result.
 
     Returns:
         A :class:`BeliefBatch` with ``.probs`` of shape ``(P, K)``.
@@ -312,8 +308,8 @@ def posterior_values_batch(
     n = rewards.shape[1]
     m, c = _check_cases(members, chosen, n)
     b = check_beta(beta)
-    name = "numba" if _compiled(backend) else "numpy"
     P, K = m.shape[0], prior.k
+    name = "numba" if _compiled(backend, P * K * n) else "numpy"
     if b == 0.0:
         probs = np.broadcast_to(prior.weights, (P, K)).copy()
         return BeliefBatch(readonly(probs), prior.thetas)
