@@ -18,8 +18,8 @@ from typing import Any, TypeVar
 
 import click
 
+from csmisspec_theory.errors import click_user_errors
 from csmisspec_theory.reproduction.config import ReproductionConfig
-from csmisspec_theory.reproduction.scripts import click_user_errors
 from csmisspec_theory.version import __version__
 
 F = TypeVar("F", bound=Callable[..., Any])

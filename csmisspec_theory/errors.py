@@ -8,6 +8,12 @@ package raises on purpose.
 
 from __future__ import annotations
 
+import sys
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
 __all__ = [
     "CsMisspecError",
     "ImpossibleObservationError",
@@ -18,6 +24,7 @@ __all__ = [
     "MissingFileError",
     "MissingRewardError",
     "UndefinedMeasureError",
+    "click_user_errors",
     "describe_os_error",
     "require",
 ]
@@ -107,3 +114,31 @@ def describe_os_error(exc: OSError) -> str:
     """One line for an ``OSError`` met at a command line: the reason, then the file if known."""
     reason = exc.strerror or str(exc)
     return f"{reason}: {exc.filename}" if exc.filename else reason
+
+
+def click_user_errors(func: _F) -> _F:
+    """A click command's user mistakes as one line: the package's errors and OS errors.
+
+    The command-line counterpart of
+    :func:`~csmisspec_theory.reproduction.scripts.run_script`: a
+    :class:`~csmisspec_theory.errors.CsMisspecError` or an ``OSError`` becomes a
+    ``click.ClickException`` (``Error: …``, status 1, no traceback); a reader that went away
+    (``| head``) ends the command quietly. Used by every ``csmisspec`` command.
+    """
+    import functools
+
+    @functools.wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        import click
+
+        try:
+            return func(*args, **kwargs)
+        except CsMisspecError as exc:
+            raise click.ClickException(str(exc)) from None
+        except BrokenPipeError:  # the reader went away (e.g. `| head`): nothing to report
+            sys.stderr.close()
+            raise SystemExit(0) from None
+        except OSError as exc:
+            raise click.ClickException(describe_os_error(exc)) from None
+
+    return wrapper  # type: ignore[return-value]

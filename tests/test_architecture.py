@@ -129,15 +129,6 @@ def test_no_private_name_crosses_a_module() -> None:
                 assert not private, f"{path.relative_to(PACKAGE)} imports {private}"
 
 
-SWEEPS_TO_REPRODUCTION_ALLOWED: dict[str, str] = {
-    "csmisspec_theory.reproduction.formats": "the CSV/Markdown table writers both clients share",
-    "csmisspec_theory.reproduction.statistics": "the summary statistics of the paper's tables",
-    "csmisspec_theory.reproduction.scripts": "the command lines' one-line user errors",
-}
-"""Presentation helpers the sweeps still borrow from the reproduction (each with its reason);
-nothing about a world's set-up may cross (STYLE: a world owns its set-up)."""
-
-
 def test_sweeps_take_world_setup_from_the_worlds_not_the_reproduction() -> None:
     for path in sorted((PACKAGE / "sweeps").rglob("*.py")):
         tree = ast.parse(path.read_text(encoding="utf-8"))
@@ -152,9 +143,10 @@ def test_sweeps_take_world_setup_from_the_worlds_not_the_reproduction() -> None:
                 if name == "csmisspec_theory.reproduction" or name.startswith(
                     "csmisspec_theory.reproduction."
                 ):
-                    assert name in SWEEPS_TO_REPRODUCTION_ALLOWED, (
-                        f"sweeps/{path.name}:{node.lineno} imports {name}: world set-up "
-                        "belongs to csmisspec_theory.worlds.setup"
+                    raise AssertionError(
+                        f"sweeps/{path.name}:{node.lineno} imports {name}: the sweeps are a "
+                        "client of the worlds (set-up: csmisspec_theory.worlds.setup) and of "
+                        "core (tables, statistics), never of the paper's reproduction"
                     )
 
 

@@ -22,16 +22,16 @@ from csmisspec_theory.core.masks import MaskClassification
 from csmisspec_theory.core.measures import ChoicePlanner
 from csmisspec_theory.core.pipeline import ChoiceProblem
 from csmisspec_theory.core.results import EvaluationBatch
+from csmisspec_theory.core.statistics import (
+    bootstrap_interval,
+    median_rows,
+    summary_stats,
+)
 from csmisspec_theory.reproduction.claims import CLAIMS, ClaimInputs, decide_claims
 from csmisspec_theory.reproduction.config import ReproductionConfig
 from csmisspec_theory.reproduction.exact import ExactSummary
 from csmisspec_theory.reproduction.runs import RandomizedRun
 from csmisspec_theory.reproduction.setup import WorldSetup
-from csmisspec_theory.reproduction.statistics import (
-    bootstrap_interval,
-    median_rows,
-    summary_stats,
-)
 
 M = MisspecificationClass
 FEATURES = np.array([[0.0], [1.0], [2.0], [3.0]])  # true values 0, 1, 2, 3 under θ* = 1

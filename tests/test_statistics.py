@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from csmisspec_theory.reproduction import statistics
-from csmisspec_theory.reproduction.statistics import (
+from csmisspec_theory.core import statistics
+from csmisspec_theory.core.statistics import (
     RowQuantile,
     _order_statistics,
     bootstrap_statistics,

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 import csmisspec_theory as cs
+from csmisspec_theory.core.formats import markdown_table
 from csmisspec_theory.errors import require
 from csmisspec_theory.reproduction import nonnegative_int, script_parser, write_table
 from csmisspec_theory.reproduction.ecosystem import (
@@ -33,7 +34,6 @@ from csmisspec_theory.reproduction.ecosystem import (
     class_rows,
     world_findings,
 )
-from csmisspec_theory.reproduction.formats import markdown_table
 from csmisspec_theory.worlds.ecosystem import ecosystem_world
 from csmisspec_theory.worlds.gridworld import PAPER_SEEDS, theta_star_at
 from csmisspec_theory.worlds.setup import setup_world

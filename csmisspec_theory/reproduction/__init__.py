@@ -5,8 +5,8 @@
 * :mod:`~csmisspec_theory.reproduction.setup`, :mod:`~csmisspec_theory.reproduction.runs`,
   :mod:`~csmisspec_theory.reproduction.exact`: worlds, randomised runs, goal bias, exact mode;
 * :mod:`~csmisspec_theory.reproduction.claims`: the claims C1–C9 as registered functions;
-* :mod:`~csmisspec_theory.reproduction.statistics`, :mod:`~csmisspec_theory.reproduction.tables`,
-  :mod:`~csmisspec_theory.reproduction.report`, :mod:`~csmisspec_theory.reproduction.formats`:
+* :mod:`~csmisspec_theory.core.statistics`, :mod:`~csmisspec_theory.reproduction.tables`,
+  :mod:`~csmisspec_theory.reproduction.report`, :mod:`~csmisspec_theory.core.formats`:
   the outputs;
 * :mod:`~csmisspec_theory.reproduction.run`: :func:`reproduce`, which chains them;
 * :mod:`~csmisspec_theory.reproduction.scripts`: scaffolding of the experiments

@@ -22,19 +22,19 @@ import numpy.typing as npt
 from csmisspec_theory.core.choices import PAPER_CLASSES, MisspecificationClass
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.core.sampling import IndexPair, swap
-from csmisspec_theory.core.symmetry import SymmetricDistribution
-from csmisspec_theory.errors import InvalidArgumentError
-from csmisspec_theory.reproduction.config import PAPER, ReproductionConfig
-from csmisspec_theory.reproduction.exact import ExactSummary, worst_in_robot_set
-from csmisspec_theory.reproduction.runs import RandomizedRun
-from csmisspec_theory.reproduction.setup import WorldSetup, evaluate_setup, pair_masks
-from csmisspec_theory.reproduction.statistics import (
+from csmisspec_theory.core.statistics import (
     bootstrap_interval,
     bootstrap_statistics,
     median_rows,
     p95_rows,
     summary_stats,
 )
+from csmisspec_theory.core.symmetry import SymmetricDistribution
+from csmisspec_theory.errors import InvalidArgumentError
+from csmisspec_theory.reproduction.config import PAPER, ReproductionConfig
+from csmisspec_theory.reproduction.exact import ExactSummary, worst_in_robot_set
+from csmisspec_theory.reproduction.runs import RandomizedRun
+from csmisspec_theory.reproduction.setup import WorldSetup, evaluate_setup, pair_masks
 
 __all__ = ["CLAIMS", "Claim", "ClaimInputs", "decide_claims", "register_claim"]
 

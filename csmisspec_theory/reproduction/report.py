@@ -12,15 +12,15 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from csmisspec_theory.reproduction.claims import Claim
-from csmisspec_theory.reproduction.config import PAPER, ReproductionConfig
-from csmisspec_theory.reproduction.distance import TABLE_TITLES, Distance
-from csmisspec_theory.reproduction.formats import (
+from csmisspec_theory.core.formats import (
     csv_table,
     format_value,
     markdown_table,
     table_cell,
 )
+from csmisspec_theory.reproduction.claims import Claim
+from csmisspec_theory.reproduction.config import PAPER, ReproductionConfig
+from csmisspec_theory.reproduction.distance import TABLE_TITLES, Distance
 from csmisspec_theory.reproduction.setup import WorldSetup
 from csmisspec_theory.version import __version__
 

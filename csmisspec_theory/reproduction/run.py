@@ -34,6 +34,7 @@ import numpy.typing as npt
 
 from csmisspec_theory.core.beliefs import Prior
 from csmisspec_theory.core.choices import MisspecificationClass
+from csmisspec_theory.core.formats import csv_table
 from csmisspec_theory.core.inference import default_backend
 from csmisspec_theory.core.results import EvaluationBatch
 from csmisspec_theory.core.sampling import IndexPair, sample_tuples
@@ -41,7 +42,6 @@ from csmisspec_theory.errors import require
 from csmisspec_theory.reproduction.claims import CLAIMS, Claim, ClaimInputs, decide_claims
 from csmisspec_theory.reproduction.config import ReproductionConfig, ReproductionResult
 from csmisspec_theory.reproduction.exact import ExactSummary, exact_enumeration
-from csmisspec_theory.reproduction.formats import csv_table
 from csmisspec_theory.reproduction.report import (
     claims_json,
     claims_markdown,

@@ -20,7 +20,7 @@ from pathlib import Path
 from types import FrameType
 from typing import Any, TypeVar
 
-from csmisspec_theory.errors import CsMisspecError, describe_os_error
+from csmisspec_theory.errors import CsMisspecError, click_user_errors, describe_os_error
 from csmisspec_theory.reproduction.staging import staged_output
 from csmisspec_theory.validation import check_beta
 
@@ -35,33 +35,6 @@ __all__ = [
 
 _C = TypeVar("_C")
 _F = TypeVar("_F", bound=Callable[..., Any])
-
-
-def click_user_errors(func: _F) -> _F:
-    """A click command's user mistakes as one line: the package's errors and OS errors.
-
-    The command-line counterpart of :func:`run_script`: a
-    :class:`~csmisspec_theory.errors.CsMisspecError` or an ``OSError`` becomes a
-    ``click.ClickException`` (``Error: …``, status 1, no traceback); a reader that went away
-    (``| head``) ends the command quietly. Used by every ``csmisspec`` command.
-    """
-    import functools
-
-    @functools.wraps(func)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        import click
-
-        try:
-            return func(*args, **kwargs)
-        except CsMisspecError as exc:
-            raise click.ClickException(str(exc)) from None
-        except BrokenPipeError:  # the reader went away (e.g. `| head`): nothing to report
-            sys.stderr.close()
-            raise SystemExit(0) from None
-        except OSError as exc:
-            raise click.ClickException(describe_os_error(exc)) from None
-
-    return wrapper  # type: ignore[return-value]
 
 
 def nonnegative_int(text: str) -> int:

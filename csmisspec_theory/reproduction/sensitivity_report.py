@@ -30,9 +30,9 @@ from typing import Any
 
 import numpy as np
 
+from csmisspec_theory.core.formats import csv_table, markdown_table
 from csmisspec_theory.reproduction.config import PAPER
 from csmisspec_theory.reproduction.distance import distance_to_paper
-from csmisspec_theory.reproduction.formats import csv_table, markdown_table
 from csmisspec_theory.sweeps.sensitivity import Setting, parse_setting
 
 __all__ = [

@@ -9,13 +9,13 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.choices import PAPER_CLASSES
+from csmisspec_theory.core.formats import csv_table, markdown_table
 from csmisspec_theory.core.results import EvaluationBatch
+from csmisspec_theory.core.statistics import summary_stats
 from csmisspec_theory.reproduction.config import PAPER, ReproductionConfig
 from csmisspec_theory.reproduction.distance import Distance, distance_to_paper
 from csmisspec_theory.reproduction.exact import ExactSummary
-from csmisspec_theory.reproduction.formats import csv_table, markdown_table
 from csmisspec_theory.reproduction.runs import RandomizedRun
-from csmisspec_theory.reproduction.statistics import summary_stats
 
 __all__ = ["CLASS_NAMES", "per_sample_rows", "run_distance", "tables"]
 

@@ -1,7 +1,7 @@
 """The ``csmisspec sweep`` and ``csmisspec sweep-report`` commands.
 
 Registered on the main group by ``csmisspec_theory.cli``. Both use the package's one handler of
-user mistakes (:func:`~csmisspec_theory.reproduction.scripts.click_user_errors`): a bad config
+user mistakes (:func:`~csmisspec_theory.errors.click_user_errors`): a bad config
 field, a folder holding another sweep, an unreachable scheduler or a
 missing extra, a folder in use by another client or one that cannot be written prints one line
 ``Error: …`` and exits with status 1; no traceback. ``sweep`` names each damaged task file it
@@ -16,7 +16,7 @@ from typing import Any, TypeVar, cast
 
 import click
 
-from csmisspec_theory.reproduction.scripts import click_user_errors
+from csmisspec_theory.errors import click_user_errors
 
 __all__ = ["sweep", "sweep_report_command"]
 

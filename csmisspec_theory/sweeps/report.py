@@ -1,7 +1,7 @@
 """A sweep's report: per-class, per-factor summary tables and box plots from its Parquet dataset.
 
 The tables have the reproduction's shapes (:mod:`csmisspec_theory.reproduction.tables`) and its
-statistics (:func:`~csmisspec_theory.reproduction.statistics.summary_stats`: N, mean, sample
+statistics (:func:`~csmisspec_theory.core.statistics.summary_stats`: N, mean, sample
 std, median, quartiles, min, max): ``classes`` is the reproduction's ``classes.csv`` with the
 sweep's factors as scopes (``pooled``, then ``beta=0.5``, ``world=world 0`` …), and
 ``table2_entropy``, ``table3_regret``, ``table4_regret`` are the paper's Tables 2–4 over the whole
@@ -20,9 +20,9 @@ import numpy as np
 import numpy.typing as npt
 
 from csmisspec_theory.core.choices import PAPER_CLASSES
+from csmisspec_theory.core.formats import csv_table, markdown_table
+from csmisspec_theory.core.statistics import summary_stats
 from csmisspec_theory.errors import InvalidArgumentError, require
-from csmisspec_theory.reproduction.formats import csv_table, markdown_table
-from csmisspec_theory.reproduction.statistics import summary_stats
 from csmisspec_theory.sweeps.config import FACTORS
 from csmisspec_theory.sweeps.storage import DATA, MANIFEST, check_task, read_manifest
 from csmisspec_theory.validation import as_path, check_flag, check_size

@@ -2,8 +2,8 @@
 
 A *task* is one chunk of one cell: ``count`` tuples of the cell's class, drawn and evaluated in
 one batched call (:func:`compute_task`: one :func:`~csmisspec_theory.core.sampling.sample_tuples`
-and one :func:`~csmisspec_theory.reproduction.setup.evaluate_setup`, so every tuple goes
-through :func:`~csmisspec_theory.core.pipeline.evaluate`).
+and one :func:`~csmisspec_theory.feedback.demonstration.evaluate_paper_setting`, so every
+tuple goes through :func:`~csmisspec_theory.core.pipeline.evaluate`).
 
 **Determinism.** A task's generator is ``numpy.random.SeedSequence`` keyed by the factors that
 decide its draw (world, class, K, seed) and its chunk index; nothing else (not the worker, not

@@ -1,4 +1,4 @@
-"""Text formats of the reproduction's outputs: Markdown and CSV tables, exact numbers."""
+"""Text formats of result tables (reproduction, sweeps): Markdown and CSV, exact numbers."""
 
 from __future__ import annotations
 

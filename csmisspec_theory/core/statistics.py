@@ -1,4 +1,4 @@
-"""Statistics of the reproduction's tables and claims: summaries and bootstrap intervals."""
+"""Statistics of result tables and claims: summaries and bootstrap intervals (domain-free)."""
 
 from __future__ import annotations
 
