@@ -1,17 +1,21 @@
-"""Coq proofs for every finite size: Theorem 1, anti-symmetry, B1, totality, C9, C7, Boltzmann.
+"""Coq proofs for every finite size: Theorem 1, anti-symmetry, B1, totality, tie classes, C9, C7,
+the composed C3/C9 zero and the Boltzmann bound, each with a pinned statement.
 
 Run: ``python -m csmisspec_theory.proofs.proof_coq`` (or ``pytest proofs``). See
 ``proof_coq.md`` for the statements, the assumptions and how they relate to the sympy
 modules and the property tests.
-Each ``.v`` file of ``proofs/coq/`` is compiled with ``coqc`` in a temporary directory (no build
-artefact is written into the repository), after checking that its source holds no
-``Admitted``, ``admit``, ``Axiom`` (or ``Parameter``, ``Conjecture``, ``Abort``); ``Print
+The files of ``proofs/coq/_CoqProject`` are compiled with ``coqc`` in order, in one temporary
+directory (no build artefact is written into the repository), after checking that no source
+holds ``Admitted``, ``admit``, ``Axiom`` (or ``Parameter``, ``Conjecture``, ``Abort``); ``Print
 Assumptions`` of every listed theorem must name only the standard library's axioms of the real
-numbers. Without ``coqc`` on ``PATH`` (or ``$COQC``) every check is reported as skipped.
+numbers, and ``Statements.v`` (compiled last) pins the statement of every listed theorem with
+``Check (name : statement)``, so a weakened statement FAILS even when its proof compiles.
+Without ``coqc`` on ``PATH`` (or ``$COQC``) every check is reported as skipped.
 """
 
 from __future__ import annotations
 
+import atexit
 import os
 import re
 import shutil
@@ -30,11 +34,20 @@ except ImportError:  # run as a script: python proofs/proof_coq.py
     # _common is top-level only then; mypy checks the package import above
     from _common import Check, report, skipped  # type: ignore[no-redef, import-not-found]
 
-RESULT = "Theorem 1, anti-symmetry, B1 empty, totality, C9, C7 and P(c_H) ≤ 1/|C_R|, all sizes"
-METHOD = "Coq (coqc) proofs over lists of any length; no Admitted/Axiom, stdlib axioms only"
+RESULT = (
+    "Theorem 1, anti-symmetry, B1 empty, totality, SPEC §2.2 tie classes, C9, C7, C3/C9 and "
+    "P(c_H) ≤ 1/|C_R|, all sizes"
+)
+METHOD = (
+    "Coq (coqc) proofs over lists of any length; no Admitted/Axiom, stdlib axioms only; "
+    "statements pinned in proofs/coq/Statements.v"
+)
 
 COQ_DIR = Path(__file__).resolve().parent / "coq"
 TIMEOUT_SECONDS = 600
+STATEMENTS = "Statements.v"
+"""The file of pinned statements: ``Check (name : statement).`` for every theorem of `GROUPS`."""
+LOGICAL_ROOT = "CsmisspecProofs"
 
 STDLIB_AXIOMS = frozenset(
     {
@@ -88,14 +101,32 @@ GROUPS: tuple[Group, ...] = (
         ("b1_empty", "classify_total", "optimal_never_unclassified"),
     ),
     Group(
-        "C9: optimal human, tie classes, master order: both orientations non-DETECTABLE ⇒ same c_H",
+        "C9 for any transitive total class comparison shared by a tuple and its swap",
         "Classification.v",
         ("c9_shared_choice", "c9_exact_Q", "c9_tie_classes"),
     ),
     Group(
-        "C7: c_H strictly worst in C_R (|C_R| ≥ 2) and |C_H| ≥ 2 ⇒ B3",
+        "C7 for any class comparison: c_H strictly worst in C_R ⇒ B3 (|C_H| ≥ 2), B2 (C_H = [c_H])",
         "Classification.v",
-        ("c7_strictly_worst_is_B3", "c7_optimal_human"),
+        ("c7_strictly_worst_is_B3", "c7_optimal_human", "c7_singleton_is_B2"),
+    ),
+    Group(
+        "SPEC §2.2 tie classes (sorted values, a gap > tol starts a class): order-free, "
+        "monotone, strict at tol = 0",
+        "TieClasses.v",
+        ("tie_class_perm", "ge_tie_swap", "tie_class_mono", "tie_class_strict_0"),
+    ),
+    Group(
+        "C9 and C7 for SPEC §2.2's tie classes: same choice both ways (any tol); value-strictly "
+        "worst c_H ⇒ B3 / B2 (tol = 0)",
+        "TieClasses.v",
+        ("c9_spec_tie_classes", "c7_spec_tol0", "c7_singleton_spec_tol0"),
+    ),
+    Group(
+        "C3/C9: the optimal human (tie classes, any tol) on a swap-closed non-DETECTABLE support "
+        "has zero expected regret and ΔH",
+        "Composed.v",
+        ("c3_c9_zero",),
     ),
     Group(
         "Boltzmann: c_H worst in C_R, β ≥ 0 ⇒ P(c_H|θ,C_R) ≤ 1/|C_R| (strict if strictly worst)",
@@ -237,42 +268,182 @@ def compile_file(path: Path, theorems: Sequence[str] = (), *, coqc: str | None =
     return CoqRun(path.name, ok, seconds, forbidden, parse_axioms(proc.stdout), message)
 
 
-@cache
-def _compiled(file: str) -> CoqRun:
-    theorems = tuple(t for g in GROUPS if g.file == file for t in g.theorems)
-    return compile_file(COQ_DIR / file, theorems)
-
-
-def project_files() -> tuple[str, ...]:
-    """The ``.v`` files listed in ``proofs/coq/_CoqProject``, in order."""
-    lines = (COQ_DIR / "_CoqProject").read_text(encoding="utf-8").splitlines()
+def project_files(coq_dir: Path = COQ_DIR) -> tuple[str, ...]:
+    """The ``.v`` files listed in ``_CoqProject`` (of ``coq_dir``), in compile order."""
+    lines = (coq_dir / "_CoqProject").read_text(encoding="utf-8").splitlines()
     return tuple(line.strip() for line in lines if line.strip().endswith(".v"))
 
 
+def pinned_statements(coq_dir: Path = COQ_DIR) -> dict[str, tuple[int, int]]:
+    """The theorems ``Statements.v`` pins: name -> (first line, last line) of its ``Check``."""
+    lines = (coq_dir / STATEMENTS).read_text(encoding="utf-8").splitlines()
+    out: dict[str, tuple[int, int]] = {}
+    start: tuple[str, int] | None = None
+    for number, line in enumerate(lines, 1):
+        match = re.match(r"Check \((\w+)$", line)
+        if match:
+            start = (match.group(1), number)
+        if start is not None and line.rstrip().endswith(")."):
+            out[start[0]] = (start[1], number)
+            start = None
+    return out
+
+
+@dataclass(frozen=True)
+class Build:
+    """The project compiled in one temporary directory (kept until the process exits).
+
+    Attributes:
+        directory: Where the ``.vo`` files are (``-Q <directory> CsmisspecProofs``).
+        runs: The outcome of each development file, by file name.
+        statements: For every theorem of `GROUPS`: ``""`` when its pinned statement holds,
+            else why not (no pinned statement, a different type, not checked).
+        coqc: The ``coqc`` executable used.
+    """
+
+    directory: Path
+    runs: dict[str, CoqRun]
+    statements: dict[str, str]
+    coqc: str
+
+    def run(self, name: str, source: str) -> subprocess.CompletedProcess[str]:
+        """Compile an extra file ``name`` (with ``source``) against the built development."""
+        (self.directory / name).write_text(source, encoding="utf-8")
+        return _coqc(self.coqc, self.directory, name)
+
+
+def _coqc(exe: str, directory: Path, name: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [exe, "-q", "-Q", ".", LOGICAL_ROOT, name],
+        cwd=directory,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT_SECONDS,
+        check=False,
+    )
+
+
+def _error_line(output: str) -> int | None:
+    match = re.search(r'File "\./[^"]+", line (\d+)', output)
+    return int(match.group(1)) if match else None
+
+
+def _last_lines(output: str) -> str:
+    return " ".join(output.strip().splitlines()[-6:])
+
+
+def check_statements(exe: str, directory: Path, coq_dir: Path = COQ_DIR) -> dict[str, str]:
+    """Compile ``Statements.v`` against the build; each theorem's pinned statement, judged.
+
+    A failing ``Check`` is blanked out (line numbers kept) and the file recompiled, so every
+    mismatch is found, not only the first.
+
+    Returns:
+        For each theorem of `GROUPS`: ``""`` if ``Check (name : pinned statement)`` passes,
+        else the reason.
+    """
+    wanted = [t for g in GROUPS for t in g.theorems]
+    pinned = pinned_statements(coq_dir)
+    verdict = {t: "no pinned statement in Statements.v" for t in wanted if t not in pinned}
+    lines = (coq_dir / STATEMENTS).read_text(encoding="utf-8").splitlines()
+    forbidden = forbidden_vernacular("\n".join(lines))
+    if forbidden:
+        return {t: f"forbidden in Statements.v: {sorted(set(forbidden))}" for t in wanted}
+    for _ in range(len(pinned) + 1):
+        (directory / STATEMENTS).write_text("\n".join(lines) + "\n", encoding="utf-8")
+        proc = _coqc(exe, directory, STATEMENTS)
+        if proc.returncode == 0:
+            break
+        output = proc.stdout + proc.stderr
+        line = _error_line(output)
+        culprit = next((t for t, (a, b) in pinned.items() if line and a <= line <= b), None)
+        if culprit is None:
+            for t in pinned:
+                verdict.setdefault(t, f"not checked: Statements.v failed: {_last_lines(output)}")
+            break
+        first, last = pinned[culprit]
+        verdict[culprit] = (
+            f"compiled statement differs from the pinned one (Statements.v lines {first}-{last})"
+        )
+        lines[first - 1 : last] = [""] * (last - first + 1)
+    return {t: verdict.get(t, "") for t in wanted}
+
+
+def build_project(coq_dir: Path = COQ_DIR, *, coqc: str | None = None) -> Build:
+    """Compile every file of ``coq_dir/_CoqProject`` in order, then check the pinned statements.
+
+    Each development file gets ``Print Assumptions`` for its theorems of `GROUPS` (a missing
+    theorem is a compile error). The temporary directory is removed when the process exits.
+
+    Raises:
+        FileNotFoundError: If no ``coqc`` is available.
+    """
+    exe = coqc or coqc_path()
+    if exe is None:
+        raise FileNotFoundError("coqc not found (install Coq, e.g. apt-get install -y coq)")
+    directory = Path(tempfile.mkdtemp(prefix="csmisspec-coq-"))
+    atexit.register(shutil.rmtree, directory, True)
+    runs: dict[str, CoqRun] = {}
+    for file in project_files(coq_dir):
+        if file == STATEMENTS:
+            continue
+        source = (coq_dir / file).read_text(encoding="utf-8")
+        theorems = [t for g in GROUPS if g.file == file for t in g.theorems]
+        epilogue = "".join(f"\nPrint Assumptions {name}." for name in theorems)
+        (directory / file).write_text(source + "\n" + epilogue + "\n", encoding="utf-8")
+        start = time.perf_counter()
+        try:
+            proc = _coqc(exe, directory, file)
+        except subprocess.TimeoutExpired:
+            message = f"timeout {TIMEOUT_SECONDS}s"
+            runs[file] = CoqRun(file, False, TIMEOUT_SECONDS, (), frozenset(), message)
+            continue
+        seconds = time.perf_counter() - start
+        forbidden = forbidden_vernacular(source)
+        output = proc.stdout + proc.stderr
+        ok = proc.returncode == 0 and not forbidden
+        message = "" if proc.returncode == 0 else _last_lines(output)
+        runs[file] = CoqRun(file, ok, seconds, forbidden, parse_axioms(proc.stdout), message)
+    statements = check_statements(exe, directory, coq_dir)
+    return Build(directory, runs, statements, exe)
+
+
+@cache
+def project_build() -> Build:
+    """The development of `COQ_DIR`, built once per process (see `build_project`)."""
+    return build_project(COQ_DIR)
+
+
 def check_group(group: Group) -> Check:
-    """Compile the group's file (once per file) and judge its theorems."""
+    """Judge the group's theorems: compiled, standard axioms only, statements as pinned."""
     method = f"coqc {group.file}: " + ", ".join(group.theorems)
     coqc = coqc_path()
     if coqc is None:
         return skipped(group.name, method, "coqc not found on PATH; apt-get install -y coq")
-    run = _compiled(group.file)
+    build = project_build()
+    run = build.runs[group.file]
     bad_axioms = sorted(run.nonstandard_axioms)
-    passed = run.ok and not bad_axioms
+    wrong = {t: build.statements[t] for t in group.theorems if build.statements[t]}
+    passed = run.ok and not bad_axioms and not wrong
     axioms = "none (closed)" if not run.axioms else ", ".join(sorted(run.axioms))
     detail = f"Coq {coq_version(coqc)}, {run.seconds:.1f} s for {group.file}; axioms: {axioms}"
+    if wrong:
+        detail += "; statement FAILED: " + ", ".join(f"{t} ({why})" for t, why in wrong.items())
+    else:
+        detail += f"; {len(group.theorems)}/{len(group.theorems)} statements as pinned"
     if run.forbidden:
         detail += f"; forbidden in source: {sorted(set(run.forbidden))}"
     if bad_axioms:
         detail += f"; non-standard axioms: {bad_axioms}"
     if run.message:
         detail += f"; coqc: {run.message}"
-    return Check(
-        group.name,
-        method,
-        passed,
-        detail,
-        f"proved for all sizes (Coq {coq_version(coqc)}, proofs/coq/{group.file})",
-    )
+    return Check(group.name, method, passed, detail, evidence(group, coqc))
+
+
+def evidence(group: Group, coqc: str | None = None) -> str:
+    """The evidence label of a group's check."""
+    version = f"Coq {coq_version(coqc)}, " if coqc else "Coq, "
+    return f"proved for all sizes ({version}proofs/coq/{group.file}, statements pinned)"
 
 
 def verify() -> list[Check]:
@@ -289,14 +460,20 @@ def verify() -> list[Check]:
                     f"coqc {group.file}",
                     False,
                     f"raised {type(exc).__name__}: {message}",
-                    f"proved for all sizes (Coq, proofs/coq/{group.file})",
+                    evidence(group),
                 )
             )
     return out
 
 
 def test_project_lists_every_file() -> None:
-    assert set(project_files()) == {g.file for g in GROUPS} == {p.name for p in COQ_DIR.glob("*.v")}
+    files = set(project_files())
+    assert files == {g.file for g in GROUPS} | {STATEMENTS} == {p.name for p in COQ_DIR.glob("*.v")}
+    assert project_files()[-1] == STATEMENTS
+
+
+def test_every_reported_theorem_has_a_pinned_statement() -> None:
+    assert set(pinned_statements()) == {t for g in GROUPS for t in g.theorems}
 
 
 def test_sources_are_complete() -> None:

@@ -346,6 +346,52 @@ Proof.
 Qed.
 
 
+(** C7 with |C_H| = 1 (paper Sec. 6.2): C_H = [c] with c strictly worst in C_R (|C_R| >= 2).
+    The optimal human picks c and the tuple is B2: B2 can make the human's choice the worst
+    of C_R, for every size of C_R. *)
+Theorem c7_singleton_is_B2 : forall R c,
+  In c R ->
+  (exists r, In r R /\ r <> c) ->
+  (forall r, In r R -> r <> c -> ge c r = false) ->
+  hchoice R [c] = Some c /\ classify R [c] c = B D2.
+Proof.
+  intros R c HcR [r [HrR Hrc]] Hworst.
+  assert (EcR : inb c R = true) by (apply inb_iff; exact HcR).
+  split.
+  { unfold hchoice; simpl; rewrite ge_refl, EcR; reflexivity. }
+  assert (Hrel : rel R [c] = SUPERSET).
+  { unfold rel.
+    destruct (subsetb R [c]) eqn:E1.
+    { exfalso; destruct (proj1 (subsetb_iff R [c]) E1 r HrR) as [E|[]]; apply Hrc; symmetry; exact E. }
+    assert (E2 : subsetb [c] R = true).
+    { apply subsetb_iff; intros x [E|[]]; subst x; exact HcR. }
+    rewrite E2; reflexivity. }
+  assert (Hloc : loc R [c] = ROBOT_ONLY).
+  { unfold loc.
+    assert (E1 : existsb (fun x => attains R [c] x && inb x [c]) R = false).
+    { apply not_true_iff_false; intros E; apply existsb_exists in E.
+      destruct E as [x [HxR Hx]]; apply andb_true_iff in Hx; destruct Hx as [Hatt HxH].
+      apply inb_iff in HxH; destruct HxH as [E|[]]; subst x.
+      unfold attains in Hatt; rewrite is_max_iff in Hatt.
+      assert (G := Hatt r (in_or_app _ _ _ (or_introl HrR))).
+      rewrite (Hworst r HrR Hrc) in G; discriminate. }
+    rewrite E1.
+    destruct (exists_max (R ++ [c])) as [m [Hm Hmall]].
+    { destruct R; [contradiction | discriminate]. }
+    assert (Hmc : m <> c).
+    { intros E; subst m.
+      assert (G := Hmall r (in_or_app _ _ _ (or_introl HrR))).
+      rewrite (Hworst r HrR Hrc) in G; discriminate. }
+    assert (HmR : In m R).
+    { apply in_app_or in Hm; destruct Hm as [Hm|[E|[]]]; [exact Hm | congruence]. }
+    assert (E2 : existsb (fun x => attains R [c] x && negb (inb x [c])) R = true).
+    { apply existsb_exists; exists m; split; [exact HmR|].
+      apply andb_true_iff; split; [apply is_max_iff; exact Hmall|].
+      apply negb_true_iff, inb_false; intros [E|[]]; congruence. }
+    rewrite E2; reflexivity. }
+  unfold classify; rewrite EcR, Hrel, Hloc; reflexivity.
+Qed.
+
 
 End Classify.
 
