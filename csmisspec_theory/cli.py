@@ -199,24 +199,20 @@ def verify(require_all: bool) -> None:
     # package's source tree, hence the dynamic import.
     proofs = importlib.import_module("csmisspec_theory.proofs")
     rep = proofs.report()
-    style = {
-        "PASSED": "[green]proved[/green]",
-        "FAILED": "[red]FAILED[/red]",
-        "SKIPPED": "[yellow]skipped[/yellow]",
-    }
     console = _console()
     modules = Table(title="Machine-checked results (proofs/)")
     for col in ("module", "result", "method", "status"):
         modules.add_column(col)
     for m in rep.modules:
-        modules.add_row(m.module, m.result, m.method, style[m.status])
+        evidence = [ev for _, ev, s in m.checks if s == "PASSED"]
+        modules.add_row(m.module, m.result, m.method, _verify_status(m.status, evidence))
     console.print(modules)
     checks = Table(title="Checks and how far each goes")
     for col in ("module", "check", "evidence", "status"):
         checks.add_column(col)
     for m in rep.modules:
         for name, evidence, status in m.checks:
-            checks.add_row(m.module, name, evidence, style[status])
+            checks.add_row(m.module, name, evidence, _verify_status(status, [evidence]))
     console.print(checks)
     kinds = Table(title="Evidence")
     kinds.add_column("kind")
@@ -232,12 +228,43 @@ def verify(require_all: bool) -> None:
         for n, _, s in m.checks
         if s == "FAILED" or (require_all and s == "SKIPPED")
     ]
+    unchecked = _not_checked(rep.modules)
     if bad:
-        raise click.ClickException(
-            f"{len(bad)} of {total} checks failed or were skipped: " + "; ".join(bad)
-        )
-    note = f" ({rep.skipped} skipped: coqc or z3 not installed)" if rep.skipped else ""
+        message = f"{len(bad)} of {total} checks failed or were skipped: " + "; ".join(bad)
+        if unchecked:
+            message += f" (not checked: {unchecked})"
+        raise click.ClickException(message)
+    note = f"; not checked: {unchecked}" if unchecked else ""
     click.echo(f"{total - rep.skipped} of {total} checks passed, none failed{note}.")
+
+
+_VERIFY_STATUS = {
+    "proved for all sizes": "[green]proved for all sizes[/green]",
+    "checked exhaustively within": "[green]checked within the stated bounds[/green]",
+    "instance certificate": "[cyan]instance certificate[/cyan]",
+}
+
+
+def _verify_status(status: str, evidence: list[str]) -> str:
+    """The status cell: FAILED, skipped, or (passed) the weakest kind of evidence behind it."""
+    if status == "FAILED":
+        return "[red]FAILED[/red]"
+    if status == "SKIPPED":
+        return "[yellow]skipped (not checked)[/yellow]"
+    # _VERIFY_STATUS lists the kinds strongest first (proofs.EVIDENCE_KINDS' order)
+    ranked = [k for k in _VERIFY_STATUS if any(e.startswith(k) for e in evidence)]
+    return _VERIFY_STATUS[ranked[-1]] if ranked else "passed (unlabelled evidence)"
+
+
+def _not_checked(modules: Any) -> str:
+    """Which results were skipped, by module, with the reason (``""`` if none was)."""
+    parts = []
+    for m in modules:
+        skipped = [ev for _, ev, s in m.checks if s == "SKIPPED"]
+        if skipped:
+            why = skipped[0].removeprefix("skipped (").removesuffix(")")
+            parts.append(f"{m.module} ({len(skipped)} checks: {m.result}; {why})")
+    return "; ".join(parts)
 
 
 _EXPERIMENTS = Path(__file__).resolve().parent.parent / "experiments"

@@ -47,6 +47,7 @@ MODULES: list[str] = [
     "proof_small_worlds",
     "proof_z3",
     "proof_coq",
+    "proof_differential",
 ]
 """The proof modules, in the order `run_all` runs them."""
 

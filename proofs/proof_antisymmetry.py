@@ -279,16 +279,6 @@ def check_entropy() -> Check:
     return derive("ΔH(C_x,C_y) = −ΔH(C_y,C_x) for the same choice c", entropy_change)
 
 
-def check_generic_measure() -> Check:
-    """Any m(C_x, C_y) = f(C_x, c) − f(C_y, c) is anti-symmetric (f an undefined function)."""
-    f = sp.Function("f")
-    cx, cy, c = sp.symbols("C_x C_y c")
-    m = sp.Lambda((cx, cy), f(cx, c) - f(cy, c))
-    return check_equal(
-        "every measure f(C_x,c) − f(C_y,c) is anti-symmetric", m(cx, cy) + m(cy, cx), 0, sp.expand
-    )
-
-
 def witness_values() -> dict[sp.Symbol, sp.Expr]:
     """An exact instance: β = ln 2 (so every exp is a power of 2), integer rewards and θ's."""
     values: dict[sp.Symbol, sp.Expr] = {BETA[1]: sp.log(2)}
@@ -333,10 +323,6 @@ EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
         "checked exhaustively within K = 3, |C_x| = 4, |C_y| = 3 "
         "(symbolic values, derived from Eq. 1-2)",
     ),
-    (
-        check_generic_measure,
-        "proved for all sizes (sympy: C_x, C_y, c are symbols and f is an undefined function)",
-    ),
     (check_condition_needed, "instance certificate (one exact witness, β = ln 2)"),
 )
 """Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
@@ -354,11 +340,6 @@ def test_regret_antisymmetric() -> None:
 
 def test_entropy_change_antisymmetric() -> None:
     check = check_entropy()
-    assert check.passed, check.detail
-
-
-def test_generic_measure_antisymmetric() -> None:
-    check = check_generic_measure()
     assert check.passed, check.detail
 
 

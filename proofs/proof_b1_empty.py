@@ -14,13 +14,15 @@ from collections.abc import Callable
 import sympy as sp
 
 try:
-    from ._common import Check, all_tuples, check_true, classify, labelled, report
+    from ._common import Check, all_tuples, check_true, classify, labelled, report, skipped
 except ImportError:  # run as a script: python proofs/proof_b1_empty.py
     # _common is top-level only then; mypy checks the package import above
-    from _common import Check, all_tuples, check_true, classify, labelled, report  # type: ignore[no-redef, import-not-found]
+    from _common import Check, all_tuples, check_true, classify, labelled, report, skipped  # type: ignore[no-redef, import-not-found]
 
 RESULT = "B1 is empty: no tuple with C_R ⊊ C_H has its optimum only in C_R \\ C_H"
-METHOD = "sympy SAT (propositional), Venn-region enumeration (all universes), finite models n ≤ 4"
+METHOD = (
+    "sympy SAT (propositional), Venn-region patterns, finite models n ≤ 4, Coq b1_empty (all sizes)"
+)
 
 SAT_UNIVERSE = 6
 ENUM_UNIVERSE = 4
@@ -120,7 +122,8 @@ EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
     (check_sat, "checked exhaustively within universes of n ≤ 6 elements (propositional SAT)"),
     (
         check_venn_regions,
-        "proved for all sizes (2³ × 2³ Venn-region patterns; the reduction is argued in the .md)",
+        "checked exhaustively within the 2³ × 2³ Venn-region patterns (occupancy × optimum "
+        "location; that every tuple has one is argued in the .md, and proved by check_coq)",
     ),
     (
         check_finite_models,
@@ -130,9 +133,34 @@ EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
 """Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
 
 
+COQ_EVIDENCE = "proved for all sizes (Coq, proofs/coq/Classification.v b1_empty, statement pinned)"
+
+
+def check_coq() -> Check:
+    """Every size: Coq's ``b1_empty`` (classify R H c ≠ B D1 for all lists), as pinned."""
+    try:
+        from . import proof_coq
+    except ImportError:  # run as a script
+        import proof_coq  # type: ignore[no-redef, import-not-found]
+
+    name = "every size: Coq's b1_empty, classify R H c ≠ B1 for all R, H, c"
+    if proof_coq.coqc_path() is None:
+        return skipped(name, "coqc", "coqc not found on PATH; apt-get install -y coq")
+    build = proof_coq.project_build()
+    run = build.runs["Classification.v"]
+    statement = build.statements["b1_empty"]
+    return check_true(
+        name,
+        "coqc Classification.v, Print Assumptions, Check against Statements.v",
+        run.ok and not run.nonstandard_axioms and not statement,
+        f"compiled: {run.ok}; axioms: {sorted(run.axioms) or 'none'}; "
+        f"statement: {statement or 'as pinned'}",
+    )
+
+
 def verify() -> list[Check]:
     """Run every check of this module; a check that raises is reported as failed."""
-    return [labelled(evidence, check) for check, evidence in EVIDENCE]
+    return [labelled(evidence, check) for check, evidence in (*EVIDENCE, (check_coq, COQ_EVIDENCE))]
 
 
 def test_sat() -> None:

@@ -1,5 +1,7 @@
-"""Coq proofs for every finite size: Theorem 1, anti-symmetry, B1, totality, tie classes, C9, C7,
-the composed C3/C9 zero and the Boltzmann bound, each with a pinned statement.
+"""Coq proofs for every finite size, each theorem's statement pinned.
+
+Theorem 1, anti-symmetry, B1, totality, SPEC §2.2's tie classes, C9, C7, the composed C3/C9
+zero and the Boltzmann bound.
 
 Run: ``python -m csmisspec_theory.proofs.proof_coq`` (or ``pytest proofs``). See
 ``proof_coq.md`` for the statements, the assumptions and how they relate to the sympy

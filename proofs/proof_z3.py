@@ -7,6 +7,7 @@ Run: ``python -m csmisspec_theory.proofs.proof_z3`` (or ``pytest proofs``). See
 
 from __future__ import annotations
 
+import itertools
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -14,10 +15,10 @@ from fractions import Fraction
 from typing import Any
 
 try:
-    from ._common import Check, check_true, labelled, report, skipped
+    from ._common import Check, check_true, labelled, report, skipped, weak_orderings
 except ImportError:  # run as a script: python proofs/proof_z3.py
     # _common is top-level only then; mypy checks the package import above
-    from _common import Check, check_true, labelled, report, skipped  # type: ignore[no-redef, import-not-found]
+    from _common import Check, check_true, labelled, report, skipped, weak_orderings  # type: ignore[no-redef, import-not-found]
 
 try:
     import z3
@@ -150,6 +151,26 @@ def _count_at_least_two(members: Sequence[Any]) -> Any:
     )
 
 
+def attains(u: Universe, i: int) -> Any:
+    """Choice i attains v*: it is in the union's highest tie class."""
+    return z3.And(u.union(i), *[z3.Not(z3.And(u.union(j), u.higher(j, i))) for j in range(u.n)])
+
+
+def is_b3(u: Universe, robot: Sequence[Any], human: Sequence[Any]) -> Any:
+    r"""Letter B, digit 3: INTERSECTING, optimum in C_R \ C_H and not in C_R ∩ C_H."""
+    n = u.n
+    top = [attains(u, i) for i in range(n)]
+    r_sub_h = z3.And(*[z3.Implies(robot[i], human[i]) for i in range(n)])
+    h_sub_r = z3.And(*[z3.Implies(human[i], robot[i]) for i in range(n)])
+    meet = z3.Or(*[z3.And(robot[i], human[i]) for i in range(n)])
+    intersecting = z3.And(z3.Not(r_sub_h), z3.Not(h_sub_r), meet)
+    both = z3.Or(*[z3.And(top[i], robot[i], human[i]) for i in range(n)])
+    robot_only = z3.And(
+        z3.Not(both), z3.Or(*[z3.And(top[i], robot[i], z3.Not(human[i])) for i in range(n)])
+    )
+    return z3.And(intersecting, robot_only)
+
+
 def c7_counterexample(u: Universe, *, negate: bool = True) -> Any:
     r"""Tie classes; C_R = x, C_H = y; c_H strictly worst in C_R, |C_R|, |C_H| ≥ 2, yet not B3.
 
@@ -160,18 +181,6 @@ def c7_counterexample(u: Universe, *, negate: bool = True) -> Any:
     """
     n, robot, human = u.n, u.x, u.y
     pick = picks(u, human, robot, tie_class_rule)
-    attains = [
-        z3.And(u.union(i), *[z3.Not(z3.And(u.union(j), u.higher(j, i))) for j in range(n)])
-        for i in range(n)
-    ]
-    r_sub_h = z3.And(*[z3.Implies(robot[i], human[i]) for i in range(n)])
-    h_sub_r = z3.And(*[z3.Implies(human[i], robot[i]) for i in range(n)])
-    meet = z3.Or(*[z3.And(robot[i], human[i]) for i in range(n)])
-    intersecting = z3.And(z3.Not(r_sub_h), z3.Not(h_sub_r), meet)
-    both = z3.Or(*[z3.And(attains[i], robot[i], human[i]) for i in range(n)])
-    robot_only = z3.And(
-        z3.Not(both), z3.Or(*[z3.And(attains[i], robot[i], z3.Not(human[i])) for i in range(n)])
-    )
     premises = []
     for c in range(n):
         strictly_worst = z3.And(
@@ -183,7 +192,7 @@ def c7_counterexample(u: Universe, *, negate: bool = True) -> Any:
         _count_at_least_two(robot),
         _count_at_least_two(human),
         z3.Or(*premises),
-        z3.Not(z3.And(intersecting, robot_only)) if negate else z3.And(intersecting, robot_only),
+        z3.Not(is_b3(u, robot, human)) if negate else is_b3(u, robot, human),
     )
 
 
@@ -279,12 +288,109 @@ def check_c7_tie_classes() -> Check:
     )
 
 
+ENCODING_SIZES = (1, 2, 3)
+"""Universe sizes on which the encoding is evaluated against the package (every set pair)."""
+ENCODING_TOL = Fraction(1)
+ENCODING_GRID = (Fraction(0), Fraction(1, 2), Fraction(3, 2), Fraction(3))
+"""Values with gaps below, at and above ``tol = 1`` and a chain (0, 1/2, 3/2); dyadic, so exact."""
+
+
+def encoding_terms(u: Universe) -> list[Any]:
+    """The encoding's judgements for C_R = x, C_H = y, in a fixed order.
+
+    ``higher(j, i)`` for every ``(j, i)``, the optimal human's ``picks``, ``attains`` for every
+    choice, and "the code is B3".
+    """
+    n = u.n
+    pick = picks(u, u.y, u.x, tie_class_rule)
+    inside = z3.Or(*[z3.And(pick[i], u.x[i]) for i in range(n)])
+    return [
+        *[u.higher(j, i) for j in range(n) for i in range(n)],
+        *pick,
+        *[attains(u, i) for i in range(n)],
+        z3.And(inside, is_b3(u, u.x, u.y)),
+    ]
+
+
+def package_terms(
+    n: int, robot: Sequence[int], human: Sequence[int], v: Sequence[Fraction], tol: Fraction
+) -> tuple[list[bool], list[bool]]:
+    """The package's answers to `encoding_terms`, and which of them are compared.
+
+    ``higher(j, i)`` is compared only for ``i, j`` in the union (elsewhere the encoding leaves it
+    unconstrained); the package's tie classes (`tie_classes`) and `classify` give the rest.
+    """
+    from csmisspec_theory.core.choices import classify, tie_classes
+
+    union = sorted(set(robot) | set(human))
+    level = dict(zip(union, tie_classes([float(v[c]) for c in union], float(tol)), strict=True))
+    result = classify(robot, human, {i: float(x) for i, x in enumerate(v)}, tol=float(tol))
+    higher = [j in level and i in level and level[j] < level[i] for j in range(n) for i in range(n)]
+    compared = [j in level and i in level for j in range(n) for i in range(n)]
+    answers = [
+        *higher,
+        *[i == result.human_choice for i in range(n)],
+        *[level.get(i) == 0 for i in range(n)],
+        str(result.code) == "B3",
+    ]
+    return answers, compared + [True] * (2 * n + 1)
+
+
+def _encoding_cases() -> list[tuple[Fraction, int, tuple[Fraction, ...]]]:
+    cases = []
+    for n in ENCODING_SIZES:
+        cases += [(Fraction(0), n, tuple(map(Fraction, w))) for w in weak_orderings(n)]
+        cases += [(ENCODING_TOL, n, w) for w in itertools.product(ENCODING_GRID, repeat=n)]
+    return cases
+
+
+def check_encoding_matches_package() -> Check:
+    """The z3 encoding of the tie rule says what the package's classifier computes (n ≤ 3)."""
+    packed: dict[int, tuple[Universe, Any, int]] = {}
+    for n in ENCODING_SIZES:
+        u = Universe.make(n)
+        terms = encoding_terms(u)
+        bits = z3.Sum([z3.If(t, z3.IntVal(2**k), z3.IntVal(0)) for k, t in enumerate(terms)])
+        packed[n] = (u, bits, len(terms))
+    checked, mismatches = 0, []
+    for tol, n, w in _encoding_cases():
+        u, bits, width = packed[n]
+        subsets = [s for k in range(1, n + 1) for s in itertools.combinations(range(n), k)]
+        for robot in subsets:
+            for human in subsets:
+                pairs = [(u.x[i], z3.BoolVal(i in robot)) for i in range(n)]
+                pairs += [(u.y[i], z3.BoolVal(i in human)) for i in range(n)]
+                pairs += [(u.v[i], z3.Q(x.numerator, x.denominator)) for i, x in enumerate(w)]
+                pairs += [(u.tol, z3.Q(tol.numerator, tol.denominator))]
+                value = z3.simplify(z3.substitute(bits, *pairs)).as_long()
+                said = [bool(value >> k & 1) for k in range(width)]
+                expected, compared = package_terms(n, robot, human, w, tol)
+                checked += 1
+                if any(c and a != b for a, b, c in zip(said, expected, compared, strict=True)):
+                    mismatches.append(
+                        f"tol = {tol}, v = {[str(x) for x in w]}, C_R = {robot}, C_H = {human}"
+                    )
+    return check_true(
+        "the z3 encoding (higher, picks, attains, B3) agrees with the package's rule",
+        f"z3 substitute/simplify vs tie_classes and classify, n = 1..{max(ENCODING_SIZES)}, "
+        f"tol = 0 (weak orderings) and tol = {ENCODING_TOL} (values in {{0, 1/2, 3/2, 3}})",
+        not mismatches,
+        f"{checked} cases; disagreements: {len(mismatches)}"
+        + (f", first: {'; '.join(mismatches[:3])}" if mismatches else ""),
+    )
+
+
 BOUNDS = f"universes of n ≤ {MAX_UNIVERSE} elements (z3, all real values, real tol ≥ 0)"
 EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
     (check_c9_tie_classes, f"checked exhaustively within {BOUNDS}"),
     (check_c9_per_set_counterexample, "instance certificate (z3 model, n = 3)"),
     (check_issue_instance, "instance certificate (the issue's values)"),
     (check_c7_tie_classes, f"checked exhaustively within {BOUNDS}"),
+    (
+        check_encoding_matches_package,
+        "checked exhaustively within universes of n ≤ 3 elements (the encoding vs the package: "
+        "every set pair, weak orderings at tol = 0, values in {0, 1/2, 3/2, 3} at tol = 1)",
+    ),
 )
 """Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
 
@@ -320,6 +426,10 @@ def test_issue_instance() -> None:
 
 def test_c7_tie_classes() -> None:
     _run(check_c7_tie_classes)
+
+
+def test_encoding_matches_package() -> None:
+    _run(check_encoding_matches_package)
 
 
 if __name__ == "__main__":

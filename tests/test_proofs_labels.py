@@ -92,11 +92,11 @@ def test_labels_are_not_stronger_than_the_method() -> None:
         for fn, ev in mod.EVIDENCE
         if common.evidence_kind(ev) == "proved for all sizes"
     }
-    assert strong == {
-        ("proof_antisymmetry", "check_generic_measure"),
-        ("proof_boltzmann", "check_copies_monotone"),
-        ("proof_b1_empty", "check_venn_regions"),
-    }
+    assert strong == {("proof_boltzmann", "check_copies_monotone")}
+    # B1's every-size step is Coq's b1_empty (pinned), not the Venn-pattern enumeration
+    b1 = importlib.import_module("proofs.proof_b1_empty")
+    assert common.evidence_kind(b1.COQ_EVIDENCE) == "proved for all sizes"
+    assert "b1_empty" in b1.COQ_EVIDENCE
 
 
 # --------------------------------------------------------------------------------------------
@@ -181,7 +181,8 @@ def test_unimportable_module_fails_the_run(monkeypatch: pytest.MonkeyPatch) -> N
 def test_missing_tools_are_skipped(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(proof_coq, "coqc_path", lambda: None)
     monkeypatch.setattr(proof_z3, "z3", None)
-    for module in (proof_coq, proof_z3):
+    proof_differential = importlib.import_module("proofs.proof_differential")
+    for module in (proof_coq, proof_z3, proof_differential):
         checks = module.verify()
         assert checks
         assert all(c.status == "SKIPPED" and not c.passed for c in checks)
@@ -193,10 +194,11 @@ def test_missing_tools_are_skipped(monkeypatch: pytest.MonkeyPatch) -> None:
     rep = proofs.report()
     assert rep.ok
     assert rep.failed == 0
-    assert rep.skipped == len(proof_coq.GROUPS) + 4
-    assert [m.status for m in rep.modules] == ["PASSED", "SKIPPED", "SKIPPED"]
+    # B1's Coq step, the 5 z3 checks and the Coq groups are skipped, nothing else
+    assert rep.skipped == 1 + len(proof_z3.EVIDENCE) + len(proof_coq.GROUPS)
+    assert [m.status for m in rep.modules] == ["SKIPPED", "SKIPPED", "SKIPPED"]
     assert rep.by_evidence["skipped"] == {"SKIPPED": rep.skipped}
-    assert rep.by_evidence["checked exhaustively within"] == {"PASSED": 2}
+    assert rep.by_evidence["checked exhaustively within"] == {"PASSED": 3}
 
 
 # --------------------------------------------------------------------------------------------
