@@ -312,3 +312,83 @@ def test_posterior_formula_wrong_beyond_two_elements(tmp_path: Path) -> None:
     assert small.passed, small.detail
     assert every.status == "FAILED", every.detail
     assert "mismatches: none" not in every.detail
+
+
+# --------------------------------------------------------------------------------------------
+# Issue 23: a weakened statement fails even when its proof still compiles
+# --------------------------------------------------------------------------------------------
+
+SPEC_C7 = "C9 and C7 for SPEC §2.2's tie classes"
+BOLTZMANN = "Boltzmann: c_H worst in C_R"
+
+
+@pytest.mark.skipif(shutil.which("coqc") is None, reason="coqc not installed")
+@pytest.mark.parametrize(
+    ("edits", "group", "weakened"),
+    [
+        pytest.param(
+            [
+                Edit(
+                    "coq/TieClasses.v",
+                    "  (v : X -> Q) R H c,\n  hchoice X eq_dec (ge_tie v 0 R H) R H = Some c ->",
+                    "  (v : X -> Q) R H c,\n  False -> hchoice X eq_dec (ge_tie v 0 R H) R H = Some c ->",
+                ),
+                Edit(
+                    "coq/TieClasses.v",
+                    "  intros X eq_dec v R H c Hc HcR Hr Hw Hh.",
+                    "  intros X eq_dec v R H c _ Hc HcR Hr Hw Hh.",
+                ),
+            ],
+            SPEC_C7,
+            ["c7_spec_tol0"],
+            id="false-premise-C7",
+        ),
+        pytest.param(
+            [
+                Edit(
+                    "coq/Boltzmann.v",
+                    "  P c C <= 1 / INR (length C).\nProof.\n  intros c C Hin Hb Hw.\n",
+                    "  P c C <= 1 / INR (length C) \\/ True.\nProof.\n  intros c C Hin Hb Hw; left.\n",
+                ),
+            ],
+            BOLTZMANN,
+            ["boltzmann_worst_at_most_uniform"],
+            id="or-true-conclusion-Boltzmann",
+        ),
+    ],
+)
+def test_weakened_statement_fails(
+    tmp_path: Path, edits: list[Edit], group: str, weakened: list[str]
+) -> None:
+    copy = planted_copy(tmp_path, edits, ["proof_coq"])
+    with installed(copy) as planted:
+        result = CliRunner().invoke(main, ["verify"], env={"COLUMNS": "400"})
+        build = importlib.import_module(f"{planted.__name__}.proof_coq").project_build()
+    assert_fails(result, f"proof_coq: {group}")
+    assert n_failed(result) == 1
+    assert all(run.ok for run in build.runs.values())  # the weakened proofs still compile
+    assert [t for t, why in build.statements.items() if why] == weakened
+    assert all(build.statements[t].startswith("compiled statement differs") for t in weakened)
+
+
+def test_missing_tools_are_named_in_the_summary(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Without coqc and z3 verify passes, but its last line names what was not checked; with
+    --require-all it fails."""
+    proofs = importlib.import_module(PACKAGE)
+    coq = importlib.import_module(f"{PACKAGE}.proof_coq")
+    z3_module = importlib.import_module(f"{PACKAGE}.proof_z3")
+    monkeypatch.setattr(coq, "coqc_path", lambda: None)
+    monkeypatch.setattr(z3_module, "z3", None)
+    monkeypatch.setattr(proofs, "MODULES", ["proof_z3", "proof_coq", "proof_differential"])
+    result = CliRunner().invoke(main, ["verify"], env={"COLUMNS": "400"})
+    assert result.exit_code == 0, result.output
+    last = result.output.strip().splitlines()[-1]
+    assert last.startswith("0 of 16 checks passed, none failed; not checked: proof_z3 (5 checks")
+    for module in ("proof_z3", "proof_coq (9 checks", "proof_differential (2 checks"):
+        assert module in last
+    assert "coqc not found" in last
+    assert "z3-solver is not installed" in last
+    assert "skipped (not checked)" in result.output
+    strict = CliRunner().invoke(main, ["verify", "--require-all"], env={"COLUMNS": "400"})
+    assert strict.exit_code == 1
+    assert "16 of 16 checks failed or were skipped" in strict.output
