@@ -118,21 +118,6 @@ def check_finite_models() -> Check:
     )
 
 
-EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
-    (check_sat, "checked exhaustively within universes of n ≤ 6 elements (propositional SAT)"),
-    (
-        check_venn_regions,
-        "checked exhaustively within the 2³ × 2³ Venn-region patterns (occupancy × optimum "
-        "location; that every tuple has one is argued in the .md, and proved by check_coq)",
-    ),
-    (
-        check_finite_models,
-        "checked exhaustively within universes of n ≤ 4 elements (all weak orderings × set pairs)",
-    ),
-)
-"""Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
-
-
 COQ_EVIDENCE = "proved for all sizes (Coq, proofs/coq/Classification.v b1_empty, statement pinned)"
 
 
@@ -158,9 +143,25 @@ def check_coq() -> Check:
     )
 
 
+EVIDENCE: tuple[tuple[Callable[[], Check], str], ...] = (
+    (check_sat, "checked exhaustively within universes of n ≤ 6 elements (propositional SAT)"),
+    (
+        check_venn_regions,
+        "checked exhaustively within the 2³ × 2³ Venn-region patterns (occupancy × optimum "
+        "location; that every tuple has one is argued in the .md, and proved by check_coq)",
+    ),
+    (check_coq, COQ_EVIDENCE),
+    (
+        check_finite_models,
+        "checked exhaustively within universes of n ≤ 4 elements (all weak orderings × set pairs)",
+    ),
+)
+"""Each check of `verify`, with how far it establishes its result (see ``_common.Check``)."""
+
+
 def verify() -> list[Check]:
     """Run every check of this module; a check that raises is reported as failed."""
-    return [labelled(evidence, check) for check, evidence in (*EVIDENCE, (check_coq, COQ_EVIDENCE))]
+    return [labelled(evidence, check) for check, evidence in EVIDENCE]
 
 
 def test_sat() -> None:

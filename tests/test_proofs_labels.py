@@ -92,7 +92,10 @@ def test_labels_are_not_stronger_than_the_method() -> None:
         for fn, ev in mod.EVIDENCE
         if common.evidence_kind(ev) == "proved for all sizes"
     }
-    assert strong == {("proof_boltzmann", "check_copies_monotone")}
+    assert strong == {
+        ("proof_boltzmann", "check_copies_monotone"),
+        ("proof_b1_empty", "check_coq"),
+    }
     # B1's every-size step is Coq's b1_empty (pinned), not the Venn-pattern enumeration
     b1 = importlib.import_module("proofs.proof_b1_empty")
     assert common.evidence_kind(b1.COQ_EVIDENCE) == "proved for all sizes"
@@ -347,7 +350,7 @@ def test_proof_coq_md_links_coq_sympy_and_property_tests() -> None:
     exist and are in `verify`) and property tests (which exist)."""
     text = (ROOT / "proofs" / "proof_coq.md").read_text(encoding="utf-8")
     sections = re.split(r"^### ", text, flags=re.M)[1:]
-    assert len(sections) == 5
+    assert len(sections) == 7
     coq_files = {g.file for g in proof_coq.GROUPS}
     for section in sections:
         title = section.splitlines()[0]
