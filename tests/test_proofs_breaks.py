@@ -330,8 +330,8 @@ BOLTZMANN = "Boltzmann: c_H worst in C_R"
             [
                 Edit(
                     "coq/TieClasses.v",
-                    "  (v : X -> Q) R H c,\n  hchoice X eq_dec (ge_tie v 0 R H) R H = Some c ->",
-                    "  (v : X -> Q) R H c,\n  False -> hchoice X eq_dec (ge_tie v 0 R H) R H = Some c ->",
+                    "  (v : X -> Q) R H c,\n  hchoice X eq_dec",
+                    "  (v : X -> Q) R H c,\n  False -> hchoice X eq_dec",
                 ),
                 Edit(
                     "coq/TieClasses.v",
@@ -348,7 +348,8 @@ BOLTZMANN = "Boltzmann: c_H worst in C_R"
                 Edit(
                     "coq/Boltzmann.v",
                     "  P c C <= 1 / INR (length C).\nProof.\n  intros c C Hin Hb Hw.\n",
-                    "  P c C <= 1 / INR (length C) \\/ True.\nProof.\n  intros c C Hin Hb Hw; left.\n",
+                    "  P c C <= 1 / INR (length C) \\/ True.\nProof.\n"
+                    "  intros c C Hin Hb Hw; left.\n",
                 ),
             ],
             BOLTZMANN,
