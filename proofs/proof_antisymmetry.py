@@ -28,7 +28,9 @@ except ImportError:  # run as a script: python proofs/proof_antisymmetry.py
     # _common is top-level only then; mypy checks the package import above
     from _common import Check, check_equal, check_true, labelled, report  # type: ignore[no-redef, import-not-found]
 
-RESULT = "Regret, entropy change and every f(C_x,c) − f(C_y,c) are anti-symmetric under a swap"
+RESULT = (
+    "Regret and entropy change are anti-symmetric under a swap when the human's choice is shared"
+)
 METHOD = (
     "Boltzmann posteriors (Eq. 1-2) with distinct symbols per orientation (sympy); "
     "derivation steps cancel to exactly 0; exact witness when c differs"
