@@ -9,9 +9,12 @@ with ``python -m csmisspec_theory.proofs.proof_antisymmetry``, all of them with 
 Parts 1-5 are standalone: they do not import the package's implementation, so that they check
 the definitions, not the code. Part 6 (``proof_small_worlds``) builds tiny worlds with the
 package and certifies the theorem on them exactly, cross-checking the package's numbers.
-Part 7 (``proof_z3``) checks C7 and C9 with real rewards and a real tolerance by SMT, and
-part 8 (``proof_coq``) proves Theorem 1, anti-symmetry, B1, C7, C9 and the Boltzmann bound in
-Coq for every finite size; each is skipped (not failed) when z3 or coqc is not installed.
+Part 7 (``proof_z3``) checks C7 and C9 with real rewards and a real tolerance by SMT (and its
+encoding against the package's tie rule), part 8 (``proof_coq``) proves Theorem 1,
+anti-symmetry, B1, SPEC §2.2's tie classes, C7, C9, the composed C3/C9 zero and the Boltzmann
+bound in Coq for every finite size, each statement pinned, and part 9 (``proof_differential``)
+compares the package's classifier with the Coq definitions on every case up to stated sizes;
+each is skipped (not failed) when z3 or coqc is not installed.
 
 Every `Check` carries an ``evidence`` label saying how far it goes: "proved for all sizes",
 "checked exhaustively within <bounds>", "instance certificate" or "skipped"; `report` counts
