@@ -37,8 +37,8 @@ except ImportError:  # run as a script: python proofs/proof_coq.py
     from _common import Check, report, skipped  # type: ignore[no-redef, import-not-found]
 
 RESULT = (
-    "Theorem 1, anti-symmetry, B1 empty, totality, SPEC §2.2 tie classes, C9, C7, C3/C9 and "
-    "P(c_H) ≤ 1/|C_R|, all sizes"
+    "Theorem 1 (finite and countable support), anti-symmetry, B1 empty, totality, SPEC §2.2 tie "
+    "classes, C9, C7, C3/C9 and P(c_H) ≤ 1/|C_R|, all sizes"
 )
 METHOD = (
     "Coq (coqc) proofs over lists of any length; no Admitted/Axiom, stdlib axioms only; "
@@ -86,6 +86,12 @@ GROUPS: tuple[Group, ...] = (
         "Theorem 1: Σ w(x,y) f(x,y) = 0 on a swap-closed support, symmetric w, shared choice",
         "Theorem1.v",
         ("theorem1_weighted_sum_zero", "theorem1_expectation_zero"),
+    ),
+    Group(
+        "Theorem 1, countable support: Σ_n w f over an enumerated swap-closed support is 0 "
+        "when Σ_n |w f| converges",
+        "Countable.v",
+        ("theorem1_countable",),
     ),
     Group(
         "regret and ΔH are anti-symmetric when c_H is shared (abstract belief, plan, ret, H)",

@@ -384,12 +384,12 @@ def test_missing_tools_are_named_in_the_summary(monkeypatch: pytest.MonkeyPatch)
     result = CliRunner().invoke(main, ["verify"], env={"COLUMNS": "400"})
     assert result.exit_code == 0, result.output
     last = result.output.strip().splitlines()[-1]
-    assert last.startswith("0 of 16 checks passed, none failed; not checked: proof_z3 (5 checks")
-    for module in ("proof_z3", "proof_coq (9 checks", "proof_differential (2 checks"):
+    assert last.startswith("0 of 17 checks passed, none failed; not checked: proof_z3 (5 checks")
+    for module in ("proof_z3", "proof_coq (10 checks", "proof_differential (2 checks"):
         assert module in last
     assert "coqc not found" in last
     assert "z3-solver is not installed" in last
     assert "skipped (not checked)" in result.output
     strict = CliRunner().invoke(main, ["verify", "--require-all"], env={"COLUMNS": "400"})
     assert strict.exit_code == 1
-    assert "16 of 16 checks failed or were skipped" in strict.output
+    assert "17 of 17 checks failed or were skipped" in strict.output

@@ -6,7 +6,8 @@
     [Check name.] only when a statement is deliberately changed, and say so in the commit. *)
 
 From Coq Require Import Reals QArith List Sorting.Sorted.
-From CsmisspecProofs Require Import Theorem1 Classification TieClasses Composed Boltzmann.
+From CsmisspecProofs Require Import Theorem1 Countable Classification TieClasses Composed
+  Boltzmann.
 Import ListNotations.
 
 Open Scope R_scope.
@@ -28,6 +29,16 @@ Check (theorem1_expectation_zero
     (forall x y : A, In (x, y) S -> choice x y = choice y x) ->
     sumR (map (fun p : A * A => w (fst p) (snd p) * f (fst p) (snd p)) S) /
     sumR (map (fun p : A * A => w (fst p) (snd p)) S) = 0).
+Check (theorem1_countable
+  : forall (A X : Type) (choice : A -> A -> X) (s : nat -> A * A) (sigma : nat -> nat)
+      (w f : A -> A -> R) (l : R),
+    (forall m n : nat, s m = s n -> m = n) ->
+    (forall n : nat, s (sigma n) = swap A (s n)) ->
+    (forall x y : A, w x y = w y x) ->
+    (forall x y : A, choice x y = choice y x -> f x y = - f y x) ->
+    (forall n : nat, choice (fst (s n)) (snd (s n)) = choice (snd (s n)) (fst (s n))) ->
+    infinite_sum (fun n : nat => Rabs (w (fst (s n)) (snd (s n)) * f (fst (s n)) (snd (s n)))) l ->
+    infinite_sum (fun n : nat => w (fst (s n)) (snd (s n)) * f (fst (s n)) (snd (s n))) 0).
 Check (regret_antisymmetric
   : forall (A X Belief Plan : Type) (choice : A -> A -> X) (belief : A -> X -> Belief)
       (plan : Belief -> Plan) (ret : Plan -> R) (CR CH : A),
