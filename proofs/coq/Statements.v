@@ -228,3 +228,42 @@ Check (c7_singleton_spec_tol0
     (forall r : X, In r R -> r <> c -> v c < v r) ->
     hchoice X eq_dec (ge_tie v 0 R [c]) R [c] = Some c /\
     classify X eq_dec (ge_tie v 0 R [c]) R [c] c = B D2).
+
+(** ** The definitions those statements name, pinned by conversion ([eq_refl]).  [classify],
+    [hchoice] and [ge_tie] are held to the package by proof_differential instead. *)
+
+Close Scope Q_scope.
+Open Scope R_scope.
+
+Definition pin_regret : regret =
+  fun (A X Belief Plan : Type) (choice : A -> A -> X) (belief : A -> X -> Belief)
+    (plan : Belief -> Plan) (ret : Plan -> R) (CR CH : A) =>
+  let c := choice CR CH in ret (plan (belief CH c)) - ret (plan (belief CR c)) := eq_refl.
+Definition pin_entropy_change : entropy_change =
+  fun (A X Belief : Type) (choice : A -> A -> X) (belief : A -> X -> Belief)
+    (H : Belief -> R) (CR CH : A) =>
+  let c := choice CR CH in H (belief CH c) - H (belief CR c) := eq_refl.
+Definition pin_P : P =
+  fun (X : Type) (v : X -> R) (beta : R) (c : X) (C : list X) => exp (beta * v c) / Z X v beta C
+  := eq_refl.
+Definition pin_Z_nil : forall (X : Type) (v : X -> R) (beta : R), Z X v beta [] = 0 :=
+  fun _ _ _ => eq_refl.
+Definition pin_Z_cons : forall (X : Type) (v : X -> R) (beta : R) (x : X) (t : list X),
+  Z X v beta (x :: t) = exp (beta * v x) + Z X v beta t := fun _ _ _ _ _ => eq_refl.
+
+Close Scope R_scope.
+Open Scope Q_scope.
+
+Definition pin_optimal : optimal =
+  fun (X : Type) (eq_dec : forall x y : X, {x = y} + {x <> y}) (v : X -> Q) (tol : Q)
+    (CR CH : list X) => hchoice X eq_dec (ge_tie v tol CR CH) CR CH := eq_refl.
+Definition pin_not_detectable : not_detectable =
+  fun (X : Type) (eq_dec : forall x y : X, {x = y} + {x <> y}) (v : X -> Q) (tol : Q)
+    (CR CH : list X) => exists c : X, optimal X eq_dec v tol CR CH = Some c /\ In c CR
+  := eq_refl.
+Definition pin_admissible : admissible =
+  fun (X : Type) (eq_dec : forall x y : X, {x = y} + {x <> y}) (v : X -> Q) (tol : Q)
+    (lt : X -> X -> Prop) (S : list (list X * list X)) =>
+  forall x y : list X,
+  In (x, y) S -> StronglySorted lt x /\ StronglySorted lt y /\ not_detectable X eq_dec v tol x y
+  := eq_refl.
