@@ -152,7 +152,13 @@ def test_a_command_line_works_as_written(snippet: Snippet) -> None:
         script = ROOT / args[0]
         assert script.is_file(), f"{snippet}: no such script"
         stem = script.stem.replace("_", "-")
-        _parse_argparse(experiment_module(stem).parser(), args[1:])
+        if stem in NAMES:
+            _parse_argparse(experiment_module(stem).parser(), args[1:])
+        else:  # a repository-only script (experiments/sensitivity.py): its own --help runs
+            done = subprocess.run(
+                [sys.executable, str(script), "--help"], capture_output=True, text=True, cwd=ROOT
+            )
+            assert done.returncode == 0, f"{snippet}: {done.stderr.strip()[-300:]}"
     elif program in ("pip", "python") and "install" in args:
         for requirement in args[args.index("install") + 1 :]:
             match = re.search(r"\[([a-z,]+)\]", requirement)
