@@ -8,6 +8,7 @@ batched exact DP of SPEC §3 (first action within ``1e-9`` of the best). The ada
 
 from __future__ import annotations
 
+from csmisspec_theory.worlds.tabular.imitation import from_imitation, move_rewards, to_imitation
 from csmisspec_theory.worlds.tabular.planning import (
     TabularPlanner,
     tabular_master_choice_set,
@@ -31,11 +32,14 @@ __all__ = [
     "TabularTrajectory",
     "TabularWorld",
     "check_tabular_thetas",
+    "from_imitation",
+    "move_rewards",
     "tabular_from_gridworld",
     "tabular_master_choice_set",
     "tabular_optimal_trajectories",
     "tabular_optimal_values",
     "tabular_planner_for",
     "tabular_rollout",
+    "to_imitation",
     "trajectory_from_moves",
 ]
