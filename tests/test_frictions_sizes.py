@@ -128,6 +128,7 @@ def test_a_master_set_over_its_planning_limit_is_refused_naming_k_and_the_limit(
         raise AssertionError("the DP ran before the refusal")
 
     monkeypatch.setattr(planning.GridworldPlanner, "solve", no_dp)
+    monkeypatch.setenv("CSMISSPEC_DP_BACKEND", "numpy")  # the numpy rate (numba's is 8x faster)
     world = cs.Gridworld(np.zeros((20, 20)), horizon=35)
     with pytest.raises(cs.InvalidArgumentError, match=r"K = 200,000.*the limit is 12 s"):
         cs.master_choice_set(world, cs.circle_prior(200_000))
@@ -145,8 +146,16 @@ def test_reproduce_with_a_million_prior_points_is_refused_in_one_line(tmp_path: 
     result = click.CliRunner().invoke(
         main, ["reproduce", "--smoke", "--no-figures", "--k", "1000000", "--out", str(out)]
     )
-    assert result.exit_code == 1, result.output
-    assert "K = 1,000,000" in result.output
-    assert "limit" in result.output
+    # refused by the option's range (MAX_REPRODUCE_K), before anything runs: a usage error
+    assert result.exit_code == 2, result.output
+    assert "1000000 is not in the range 2<=x<=20000" in result.output
     assert "Traceback" not in result.output
     assert not out.exists()
+
+
+def test_a_reproduction_config_over_the_k_limit_names_k_and_the_limit() -> None:
+    from csmisspec_theory.reproduction.config import MAX_REPRODUCE_K
+
+    with pytest.raises(cs.InvalidArgumentError, match=r"K = 1,000,000 .* the limit is K = 20,000"):
+        cs.ReproductionConfig(k=10**6)
+    assert cs.ReproductionConfig(k=MAX_REPRODUCE_K).k == MAX_REPRODUCE_K

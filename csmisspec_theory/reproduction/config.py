@@ -15,7 +15,11 @@ from csmisspec_theory.errors import InvalidArgumentError
 from csmisspec_theory.validation import check_beta, is_real
 from csmisspec_theory.worlds.gridworld.prior import DEFAULT_K, DEFAULT_W_GOAL
 
-__all__ = ["PAPER", "ReproductionConfig", "ReproductionResult", "option"]
+__all__ = ["MAX_REPRODUCE_K", "PAPER", "ReproductionConfig", "ReproductionResult", "option"]
+
+MAX_REPRODUCE_K = 20_000
+"""The largest prior size K the reproduction accepts (the sweeps' ``MAX_SWEEP_K`` too): its
+master sets and posteriors grow with K, and K = 10**6 ran for many minutes (issue 25)."""
 
 
 def option(
@@ -71,7 +75,7 @@ class ReproductionConfig:
     """
 
     seed: int = option(0, "Seed of the run's one random generator.", minimum=0)
-    k: int = option(DEFAULT_K, "Points of the prior circle K.", minimum=2, maximum=10**6)
+    k: int = option(DEFAULT_K, "Points of the prior circle K.", minimum=2, maximum=MAX_REPRODUCE_K)
     w_goal: float = option(DEFAULT_W_GOAL, "The prior's fixed goal weight.")
     theta_star_index: int | None = option(
         None, "Index of θ* in the prior circle (default: the point nearest 225°).", minimum=0
@@ -113,6 +117,13 @@ class ReproductionConfig:
                 bound = f"between {lo} and {hi}" if hi is not None else f"at least {lo}"
                 raise InvalidArgumentError(f"{name} must be {bound}, got {value}")
 
+        if isinstance(self.k, int) and not isinstance(self.k, bool) and self.k > MAX_REPRODUCE_K:
+            raise InvalidArgumentError(
+                f"K = {self.k:,} prior points: the reproduction plans every world's master set "
+                f"over K parameters and computes every tuple's posterior over K points (tens of "
+                f"thousands of tuples), minutes per thousand points; the limit is "
+                f"K = {MAX_REPRODUCE_K:,} (MAX_REPRODUCE_K, as a sweep's)"
+            )
         for f in dataclasses.fields(self):
             if f.metadata.get("min") is not None and getattr(self, f.name) is not None:
                 whole(f.name, f.metadata["min"], f.metadata["max"])
