@@ -33,9 +33,11 @@ client that dies loses at most the tasks in flight; rerunning finishes the sweep
 from __future__ import annotations
 
 import contextlib
+import gc
 import importlib
 import logging
 import os
+import socket
 import sys
 import time
 from collections.abc import Generator
@@ -354,6 +356,23 @@ def _run(
     return SweepRun(folder, len(tasks), skipped, computed, remaining, rows, seconds, found)
 
 
+def _unreachable(address: str) -> str | None:
+    """Why a TCP scheduler address cannot be reached (``None``: it answers, or is not TCP)."""
+    comm = importlib.import_module("distributed.comm")
+    try:
+        scheme, location = comm.parse_address(address)
+        if scheme != "tcp":
+            return None
+        host, port = comm.parse_host_port(location)
+    except (ValueError, TypeError) as exc:
+        return f"not a scheduler address ({exc})"
+    try:
+        with socket.create_connection((host, port), timeout=10):
+            return None
+    except OSError as exc:
+        return exc.strerror or str(exc)
+
+
 class _client:  # noqa: N801 - a context manager used like a function
     """The distributed client to run on: the given one, a scheduler's, or a local cluster's."""
 
@@ -367,14 +386,22 @@ class _client:  # noqa: N801 - a context manager used like a function
         distributed = importlib.import_module("distributed")
         Client, LocalCluster = distributed.Client, distributed.LocalCluster
         if self.scheduler is not None:
-            try:
-                c = Client(self.scheduler, timeout="10s")
-            except (OSError, ValueError) as exc:  # unreachable, or not an address
-                raise InvalidArgumentError(
-                    f"cannot reach the dask scheduler at {self.scheduler!r}: {exc}"
-                ) from None
-            self.owned.append(c)
-            return c
+            # Reach the address before a Client exists: a Client whose __init__ fails is left to
+            # the garbage collector, and its __del__ can then deadlock another Client's start
+            # (distributed's LoopRunner lock; seen in the fuzz suite).
+            problem = _unreachable(self.scheduler)
+            if problem is None:
+                try:
+                    c = Client(self.scheduler, timeout="10s")
+                except (OSError, ValueError) as exc:  # refused after the handshake
+                    problem = str(exc)
+                else:
+                    self.owned.append(c)
+                    return c
+            gc.collect()  # a half-made Client is closed here, while no other one starts
+            raise InvalidArgumentError(
+                f"cannot reach the dask scheduler at {self.scheduler!r}: {problem}"
+            )
         n = self.workers if self.workers is not None else (os.cpu_count() or 1)
         cluster = LocalCluster(
             n_workers=n,
