@@ -30,6 +30,8 @@ from pathlib import Path
 
 import numpy as np
 
+from csmisspec_theory.simd import baseline_features, dispatched_features, lower_levels
+
 RUNS = {
     "paper configuration (6 per class, figures)": ["--samples", "0", "--exact-n", "0"],
     "default (adds the 10,000-per-class large run, exact n = 8)": [],
@@ -41,17 +43,12 @@ DEFAULT = "default (adds the 10,000-per-class large run, exact n = 8)"
 def simd_levels() -> list[tuple[str, str]]:
     """``(level, NPY_DISABLE_CPU_FEATURES)`` from the best the CPU has down to numpy's baseline.
 
-    The levels are the features numpy dispatches to at run time that this CPU has
-    (``__cpu_dispatch__`` ∩ ``__cpu_features__``), in numpy's order; a level disables the ones
-    above it. (Disabling a feature numpy does not dispatch is an ImportWarning, so none is.)
+    The machine's own level first (nothing disabled), then
+    :func:`csmisspec_theory.simd.lower_levels`, each named by the level it leaves on top.
     """
-    import importlib
-
-    umath = importlib.import_module("numpy._core._multiarray_umath")
-    have = [f for f in umath.__cpu_dispatch__ if umath.__cpu_features__.get(f)]
-    baseline = umath.__cpu_baseline__[-1] if umath.__cpu_baseline__ else "baseline"
-    names = [*have[::-1], baseline]  # best first
-    return [(name, " ".join(have[len(have) - i :])) for i, name in enumerate(names)]
+    have = dispatched_features()
+    names = [*have[::-1], (baseline_features() or ["baseline"])[-1]]  # best first
+    return [(names[0], ""), *zip(names[1:], lower_levels(), strict=True)]
 
 
 def run(

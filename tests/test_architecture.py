@@ -131,23 +131,12 @@ def test_no_private_name_crosses_a_module() -> None:
 
 def test_sweeps_take_world_setup_from_the_worlds_not_the_reproduction() -> None:
     for path in sorted((PACKAGE / "sweeps").rglob("*.py")):
-        tree = ast.parse(path.read_text(encoding="utf-8"))
-        for node in ast.walk(tree):
-            if isinstance(node, ast.ImportFrom) and node.module:
-                names = [node.module]
-            elif isinstance(node, ast.Import):
-                names = [a.name for a in node.names]
-            else:
-                continue
-            for name in names:
-                if name == "csmisspec_theory.reproduction" or name.startswith(
-                    "csmisspec_theory.reproduction."
-                ):
-                    raise AssertionError(
-                        f"sweeps/{path.name}:{node.lineno} imports {name}: the sweeps are a "
-                        "client of the worlds (set-up: csmisspec_theory.worlds.setup) and of "
-                        "core (tables, statistics), never of the paper's reproduction"
-                    )
+        for line, top in _imported_tops(path):
+            assert top != "reproduction", (
+                f"sweeps/{path.name}:{line} imports csmisspec_theory.reproduction: the sweeps are "
+                "a client of the worlds (set-up: csmisspec_theory.worlds.setup) and of core "
+                "(tables, statistics), never of the paper's reproduction"
+            )
 
 
 HEAVY_IMPORTS = (

@@ -21,9 +21,10 @@ the integrand is analytic and bounded in the strip ``|Im u| < π/2``, where
 a relative ``3e-11`` when ``J ≥ 10^{-4}``. Those rows keep it (it is fast, and it is what
 earlier versions computed). **Every other row** goes to the adaptive rule:
 
-* **Variable.** ``u = log t``; the integrand ``G(u) = e^{u} F(e^{u})`` is evaluated in log
-  space (``log G = u − e^u + Σ_j logaddexp(log q_j, log p_j − b_j e^u)``), so no product
-  underflows, whatever ``n`` and ``q_j``.
+* **Variable.** ``u = log t``; the integrand ``G(u) = e^{u} F(e^{u})`` is returned as its log,
+  ``u − e^u + log Π_j (q_j + p_j e^{−b_j e^u})``: each factor is summed in linear space (both
+  terms positive), and the factors' logs are added instead of the factors multiplied when
+  ``Π_j q_j`` could underflow, so no product underflows, whatever ``n`` and ``q_j``.
 * **Range, with rigorous tails.** ``F`` is decreasing from ``F(0) = 1``. On ``[0, ε]`` with
   ``ε (1 + Σ_j b_j) = 10^{-16}``, ``∫_0^ε F = ε F(ε) (1 + O(10^{-16}))`` (added exactly). Beyond
   ``T = 40``, ``∫_T^∞ F ≤ e^{-T} Π_j f_j(T) ≤ e^{-T} J / (1 − e^{-T})``: dropped. And as
@@ -117,35 +118,32 @@ _BLOCK = 1 << 22  # elements of one (rows, J, nodes) block: 32 MiB of float64
 _EXP_CLIP = 700.0  # b e^u past e^700 makes e^{-b t} exactly 0 already
 
 
-def _log_integrand(
-    u: FloatArray, log_b: FloatArray, log_p: FloatArray, log_q: FloatArray
-) -> FloatArray:
+def _log_integrand(u: FloatArray, log_b: FloatArray, p: FloatArray, q: FloatArray) -> FloatArray:
     """``log G(u)`` for rows of ``u`` ``(L, M)`` with their ``log b`` ``(L, J)``: ``(L, M)``.
 
     Each factor ``q_j + p_j e^{-b_j t}`` lies in ``[q_j, 1]`` and is summed in linear space
     (both terms positive: relative error ``1e-16``); the factors multiply in linear space for
     the rows whose product cannot underflow (``Σ_j log q_j > −600``), else their logs add.
     """
-    p, q = np.exp(log_p), np.exp(log_q)
     t = np.exp(u)  # (L, M), t ≤ 40
     with np.errstate(under="ignore"):
         b = np.exp(np.minimum(log_b, _EXP_CLIP))  # (L, J); b t ≤ 40 e^700 stays finite
         factors = q[None, :, None] + p[None, :, None] * np.exp(-b[:, :, None] * t[:, None, :])
-    safe = log_q.sum() > -600.0
+    safe = float(np.log(q).sum()) > -600.0
     log_f = np.log(np.prod(factors, axis=1)) if safe else np.log(factors).sum(axis=1)
     out: FloatArray = u - t + log_f
     return out
 
 
 def _log_integrand_rows(
-    u: FloatArray, log_b: FloatArray, log_p: FloatArray, log_q: FloatArray
+    u: FloatArray, log_b: FloatArray, p: FloatArray, q: FloatArray
 ) -> FloatArray:
     """:func:`_log_integrand` in row blocks of at most ``_BLOCK`` elements ``(rows, J, M)``."""
     step = max(1, _BLOCK // max(1, log_b.shape[1] * u.shape[1]))
     if u.shape[0] <= step:
-        return _log_integrand(u, log_b, log_p, log_q)
+        return _log_integrand(u, log_b, p, q)
     parts = [
-        _log_integrand(u[i : i + step], log_b[i : i + step], log_p, log_q)
+        _log_integrand(u[i : i + step], log_b[i : i + step], p, q)
         for i in range(0, u.shape[0], step)
     ]
     return np.concatenate(parts)
@@ -183,18 +181,18 @@ def _adaptive(log_b: npt.ArrayLike, p: npt.ArrayLike) -> FloatArray:
     """``log J`` by pruned adaptive Gauss–Kronrod in ``u = log t``: any ``J``, ``(K,)``."""
     lb = np.asarray(log_b, dtype=np.float64)
     pj = np.asarray(p, dtype=np.float64)
-    log_p, log_q = np.log(pj), np.log1p(-pj)
+    qj = 1.0 - pj  # exact for p >= 1/2 (Sterbenz), as in the trapezoid rule
     K = lb.shape[0]
     top = lb.max(axis=1)
     log_sum_b = top + np.log(np.exp(lb - top[:, None]).sum(axis=1))
     u_lo = _LOG_EPS - np.logaddexp(0.0, log_sum_b)  # (K,)
     # G(u) ≤ e^u, so nothing left of log(J_lo) − 42 matters; J_lo from a node per transition
     probes = np.clip(np.concatenate([-lb - 1.0, np.zeros((K, 1))], axis=1), u_lo[:, None], _U_HI)
-    first = _log_integrand_rows(probes, lb, log_p, log_q).max(axis=1)
+    first = _log_integrand_rows(probes, lb, pj, qj).max(axis=1)
     u_lo = np.maximum(u_lo, first - (_DROP + 2.0))
     count = int(np.ceil((_U_HI - float(u_lo.min())) / _PANEL))
     edges = np.minimum(u_lo[:, None] + _PANEL * np.arange(count + 1)[None, :], _U_HI)  # (K, P+1)
-    g_edges = _log_integrand_rows(edges, lb, log_p, log_q)
+    g_edges = _log_integrand_rows(edges, lb, pj, qj)
     shift = g_edges.max(axis=1)  # log of the lower bound max_t t F(t) ≤ J
     a, b = edges[:, :-1], edges[:, 1:]
     live = b > a
@@ -212,7 +210,7 @@ def _adaptive(log_b: npt.ArrayLike, p: npt.ArrayLike) -> FloatArray:
         half = 0.5 * (hi - lo)
         u = 0.5 * (hi + lo)[:, None] + half[:, None] * NODES[None, :]  # (L, 15)
         # panels of one row share that row's log b; gather per panel
-        values = np.exp(_log_integrand_rows(u, lb[rows], log_p, log_q) - shift[rows, None])
+        values = np.exp(_log_integrand_rows(u, lb[rows], pj, qj) - shift[rows, None])
         kronrod = half * (values @ KRONROD)
         error = np.abs(kronrod - half * (values @ GAUSS))
         done = error <= _TOL
@@ -224,7 +222,7 @@ def _adaptive(log_b: npt.ArrayLike, p: npt.ArrayLike) -> FloatArray:
     if rows.size:  # not reached for accepted inputs; keep the last estimate rather than lose it
         half = 0.5 * (hi - lo)
         u = 0.5 * (hi + lo)[:, None] + half[:, None] * NODES[None, :]
-        values = np.exp(_log_integrand_rows(u, lb[rows], log_p, log_q) - shift[rows, None])
+        values = np.exp(_log_integrand_rows(u, lb[rows], pj, qj) - shift[rows, None])
         np.add.at(total, rows, half * (values @ KRONROD))
     out: FloatArray = shift + np.log(total)
     assert out.shape == (K,)
